@@ -43,6 +43,7 @@ class Spec:
     threads: int
     module: str
     timeout: float
+    tier: str = "quick"
 
 
 @dataclass
@@ -72,8 +73,15 @@ _root_is_temp = False
 
 
 def register(name: str, scene: str, sets: Sequence[str] = (), threads: int = 1,
-             module: Optional[str] = None, timeout: float = 600.0) -> None:
-    """Declare a solver run (scene relative to verification/ or absolute)."""
+             module: Optional[str] = None, timeout: float = 600.0,
+             tier: str = "quick") -> None:
+    """Declare a solver run (scene relative to verification/ or absolute).
+
+    ``tier``: the tier whose tests need it ("quick" or "full"); a session starts
+    ahead of time only the runs of the tiers it selected (a run of another tier
+    still starts when a test asks for it)."""
+    if tier not in ("quick", "full"):
+        raise ValueError(f"run {name!r}: tier must be 'quick' or 'full', not {tier!r}")
     if module is None:
         import inspect
         frame = inspect.currentframe().f_back
@@ -81,7 +89,7 @@ def register(name: str, scene: str, sets: Sequence[str] = (), threads: int = 1,
     path = Path(scene)
     if not path.is_absolute():
         path = VERIFICATION_DIR / path
-    spec = Spec(name, path, list(sets), threads, module, timeout)
+    spec = Spec(name, path, list(sets), threads, module, timeout, tier)
     with _lock:
         old = _specs.get(name)
         if old is not None and (old.scene, old.sets) != (spec.scene, spec.sets):
@@ -135,12 +143,13 @@ def _submit(name: str) -> Future:
         return fut
 
 
-def start(modules: Iterable[str]) -> List[str]:
-    """Start the runs registered by ``modules`` (in that order); their names."""
+def start(modules: Iterable[str], tiers: Iterable[str] = ("quick", "full")) -> List[str]:
+    """Start the runs of ``tiers`` registered by ``modules`` (in that order); their names."""
     started = []
+    tiers = set(tiers)
     for module in modules:
         for name, spec in list(_specs.items()):
-            if spec.module == module and name not in _futures:
+            if spec.module == module and spec.tier in tiers and name not in _futures:
                 _submit(name)
                 started.append(name)
     return started

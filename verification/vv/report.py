@@ -1,0 +1,359 @@
+"""The V&V report: ``reports/index.html`` and its Markdown twin ``reports/index.md``.
+
+Built from what ``scripts/vv run`` recorded (``out/vv/<tier>/results``): the session
+(revision, machine, test outcomes, timing) and one record per case (metrics, gates,
+series, profiles, run costs). Readable on its own: every gate says what it checks, the
+measured value and the limit; every plot says what is on its axes.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import shutil
+from pathlib import Path
+from typing import Any, Dict, List
+
+import numpy as np
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+_INTRO = (
+    "inchm is a 2D particle-in-cell hydrocode (the INCH-M method: Lagrangian particles "
+    "carry all material state, a fixed grid gives the derivatives). This report is the "
+    "output of its verification-and-validation harness: every case is run, compared with "
+    "an independent answer (an exact solution, a manufactured source, a conservation law or "
+    "an experiment) and checked against gates; regression baselines catch any drift of the "
+    "solver's results. A failed gate or an expected failure (xfail) is shown as such.")
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, np.integer)):
+        return str(v)
+    if isinstance(v, float):
+        if v == 0:
+            return "0"
+        if abs(v) >= 1e4 or abs(v) < 1e-3:
+            return f"{v:.3e}"
+        return f"{v:.4g}"
+    return str(v)
+
+
+def _load(results: Path):
+    session = json.loads((results / "session.json").read_text(encoding="utf-8"))
+    cases = {}
+    for path in sorted(results.glob("*.json")):
+        if path.name == "session.json":
+            continue
+        data = json.loads(path.read_text(encoding="utf-8"))
+        cases[data["case"]] = data
+    return session, cases
+
+
+def _case_tests(session, case: str) -> Dict[str, Dict[str, Any]]:
+    out = {}
+    for nodeid, info in session["tests"].items():
+        parts = nodeid.split("/")
+        if len(parts) >= 2 and parts[1] == case:
+            out[nodeid] = info
+    return out
+
+
+def _test_groups(session) -> Dict[str, Dict[str, int]]:
+    groups: Dict[str, Dict[str, int]] = {}
+    for nodeid, info in session["tests"].items():
+        parts = nodeid.split("/")
+        group = parts[1] if len(parts) >= 3 else parts[0]
+        g = groups.setdefault(group, {})
+        g[info["outcome"]] = g.get(info["outcome"], 0) + 1
+    return groups
+
+
+# -- figures -------------------------------------------------------------------------------
+def _plot_series(series: List[Dict[str, Any]], title: str, path: Path, logy=True) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    for s in series:
+        x, y = np.asarray(s["x"], float), np.asarray(s["y"], float)
+        label = s.get("label") or s["name"]
+        if s.get("slope") is not None:
+            label += f" (slope {s['slope']:.2f})"
+        line, = ax.plot(x, y, "o-", ms=4, label=label)
+        peer = s.get("peer")
+        if peer:  # the peer code's line in the colour of the curve it compares with
+            ax.plot(peer["x"], peer["y"], "--", color=line.get_color(), lw=1.2,
+                    label=peer["label"])
+    kind = series[0]["kind"]
+    if kind in ("convergence", "work_precision", "cost"):
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(series[0]["xlabel"])
+    ax.set_ylabel(series[0]["ylabel"] if len({s["ylabel"] for s in series}) == 1 else "error")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _plot_profile(npz: Path, prof: Dict[str, Any], title: str, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = np.load(npz)
+    fig, ax = plt.subplots(figsize=(6.0, 3.8))
+    ax.plot(data["x"], data["numerical"], ".", ms=2, label="inchm")
+    if "exact" in data:
+        order = np.argsort(data["x"])
+        ax.plot(data["x"][order], data["exact"][order], "k-", lw=1, label="exact")
+    ax.set_xlabel(prof["xlabel"])
+    ax.set_ylabel(prof["ylabel"])
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def _figures(case: str, data: Dict[str, Any], results: Path, figdir: Path) -> List[Dict[str, str]]:
+    """Draw a case's figures; [{file, caption}] relative to the report folder."""
+    figs = []
+    by_kind: Dict[str, List[Dict[str, Any]]] = {}
+    for s in data["series"].values():
+        by_kind.setdefault(s["kind"], []).append(s)
+    captions = {
+        "convergence": "error against resolution (log-log, fitted slope = observed order)",
+        "work_precision": "error against solver wall time (work-precision)",
+        "drift": "conservation: relative energy imbalance against time",
+        "cost": "cost",
+    }
+    for kind in ("work_precision", "convergence", "cost", "drift"):
+        group = by_kind.get(kind)
+        if not group:
+            continue
+        # One figure per y-quantity family keeps the axes readable.
+        chunks = [group[i:i + 8] for i in range(0, len(group), 8)]
+        for k, chunk in enumerate(chunks):
+            name = f"{case}_{kind}{'' if k == 0 else k}.png"
+            _plot_series(chunk, f"{case}: {captions[kind]}", figdir / name)
+            figs.append({"file": f"figures/{name}", "caption": f"{case}: {captions[kind]}",
+                         "kind": kind})
+    for pname, prof in data["profiles"].items():
+        npz = results / prof["file"]
+        if not npz.is_file():
+            continue
+        name = f"{case}_profile_{pname}.png"
+        _plot_profile(npz, prof, f"{case}: {pname}", figdir / name)
+        figs.append({"file": f"figures/{name}", "caption": f"{case}: profile {pname}",
+                     "kind": "profile"})
+    return figs
+
+
+def _headline_work_precision(cases, figdir: Path):
+    """All work-precision series of all cases on one page of small axes."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    groups = [(c, [s for s in d["series"].values() if s["kind"] == "work_precision"])
+              for c, d in cases.items()]
+    groups = [(c, g) for c, g in groups if g]
+    if not groups:
+        return None
+    ncol = 3
+    nrow = (len(groups) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
+    for ax, (case, group) in zip(axes.flat, groups):
+        for s in group[:8]:
+            label = (s.get("label") or s["name"])
+            if s.get("slope") is not None:
+                label += f" ({s['slope']:.2f})"
+            line, = ax.loglog(s["x"], s["y"], "o-", ms=3, label=label)
+            if s.get("peer"):
+                ax.loglog(s["peer"]["x"], s["peer"]["y"], "--", color=line.get_color(), lw=1,
+                          label=s["peer"]["label"])
+        ax.set_title(case, fontsize=9)
+        ax.set_xlabel("wall seconds", fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6)
+    for ax in list(axes.flat)[len(groups):]:
+        ax.axis("off")
+    fig.suptitle("Error against run time, every verification case (slopes in brackets)",
+                 fontsize=11)
+    fig.tight_layout()
+    fig.savefig(figdir / "work_precision_all.png", dpi=85)
+    plt.close(fig)
+    return "figures/work_precision_all.png"
+
+
+# -- documents -----------------------------------------------------------------------------
+class _Doc:
+    """Writes the same content as HTML and Markdown."""
+
+    def __init__(self):
+        self.html: List[str] = []
+        self.md: List[str] = []
+
+    def h(self, level: int, text: str, anchor: str = ""):
+        a = f' id="{anchor}"' if anchor else ""
+        self.html.append(f"<h{level}{a}>{html.escape(text)}</h{level}>")
+        self.md.append(f"\n{'#' * level} {text}\n")
+
+    def p(self, text: str):
+        self.html.append(f"<p>{html.escape(text)}</p>")
+        self.md.append(text + "\n")
+
+    def link(self, text: str, href: str):
+        self.html.append(f'<p><a href="{html.escape(href)}">{html.escape(text)}</a></p>')
+        self.md.append(f"[{text}]({href})\n")
+
+    def table(self, header: List[str], rows: List[List[Any]], status_col: int = -1):
+        out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>"]
+        for row in rows:
+            cells = []
+            for k, v in enumerate(row):
+                text = html.escape(_fmt(v))
+                cls = ""
+                if k == status_col:
+                    cls = {"pass": "ok", "passed": "ok", "fail": "bad", "failed": "bad",
+                           "xfailed": "warn", "xpassed": "warn", "skipped": "warn"}.get(
+                        str(v), "")
+                cells.append(f'<td class="{cls}">{text}</td>' if cls else f"<td>{text}</td>")
+            out.append("<tr>" + "".join(cells) + "</tr>")
+        out.append("</table>")
+        self.html.append("\n".join(out))
+        md = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        for row in rows:
+            md.append("| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |")
+        self.md.append("\n".join(md) + "\n")
+
+    def image(self, file: str, caption: str):
+        self.html.append(f'<figure><img src="{html.escape(file)}" alt="{html.escape(caption)}">'
+                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+        self.md.append(f"![{caption}]({file})\n")
+
+
+_CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:0.6em 0;font-size:0.85em}
+td,th{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}
+th{background:#eee} td.ok{background:#d9f2d9} td.bad{background:#f6c6c6;font-weight:bold}
+td.warn{background:#fbeec1} figure{display:inline-block;margin:0.4em;max-width:48%}
+figure img{max-width:100%} figcaption{font-size:0.8em;color:#555}
+h2{border-bottom:2px solid #ccc;margin-top:2em}"""
+
+
+def write_report(results: Path, out: Path, tier: str) -> Path:
+    session, cases = _load(results)
+    out.mkdir(parents=True, exist_ok=True)
+    figdir = out / "figures"
+    if figdir.exists():
+        shutil.rmtree(figdir)
+    figdir.mkdir()
+    rel_repo = Path("..") if out.resolve() == (REPO_ROOT / "reports").resolve() else \
+        Path("../..")
+
+    doc = _Doc()
+    doc.h(1, f"inchm V&V report ({tier} tier)")
+    doc.p(_INTRO)
+    tests = session["tests"]
+    counts: Dict[str, int] = {}
+    for info in tests.values():
+        counts[info["outcome"]] = counts.get(info["outcome"], 0) + 1
+    gates = [(c, g) for c, d in cases.items() for g in d["gates"].values()]
+    failed_gates = [g for _, g in gates if not g["passed"]]
+    verdict = "PASS" if session["exit_status"] == 0 else "FAIL"
+    doc.p(f"Verdict: {verdict} (pytest exit status {session['exit_status']}). "
+          f"Tests: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) +
+          f". Gates: {len(gates) - len(failed_gates)} of {len(gates)} hold.")
+    m = session["machine"]
+    doc.table(["revision", "started (UTC)", "wall time of the session", "machine", "tier"],
+              [[session["revision"], session["started"], f"{session['wall_seconds']} s",
+                f"{m['cpu']}, {m['cores']} cores, {m['system']}, Python {m['python']}",
+                ", ".join(session["tiers"])]])
+    doc.p("Regenerate: scripts/vv run --tier " + tier + " && scripts/vv report --tier " + tier +
+          ". Bless a changed baseline after review: scripts/vv bless CASE --tier " + tier + ".")
+
+    headline = _headline_work_precision(cases, figdir)
+    if headline:
+        doc.h(2, "Error against run time", "work-precision")
+        doc.p("For every verification case: error against solver wall time over its "
+              "resolution ladder (work-precision). Fitted log-log slopes in brackets; peer "
+              "codes' lines dashed where we have them.")
+        doc.image(headline, "work-precision, all cases")
+
+    doc.h(2, "Gates", "gates")
+    doc.table(["case", "gate", "measured", "", "limit", "status", "what it checks"],
+              [[c, g["name"], g["value"], g["op"], g["limit"], "pass" if g["passed"] else "fail",
+                g["doc"]] for c, g in gates], status_col=5)
+
+    doc.h(2, "Tests by case", "tests")
+    rows = []
+    for group, g in sorted(_test_groups(session).items()):
+        rows.append([group, g.get("passed", 0), g.get("failed", 0), g.get("xfailed", 0),
+                     g.get("xpassed", 0), g.get("skipped", 0)])
+    doc.table(["case / group", "passed", "failed", "xfailed", "xpassed", "skipped"], rows)
+    notable = [[k, v["outcome"], v["reason"]] for k, v in tests.items()
+               if v["outcome"] not in ("passed",)]
+    if notable:
+        doc.p("Tests that did not simply pass (expected failures carry their reason):")
+        doc.table(["test", "outcome", "reason"], notable, status_col=1)
+
+    for case, data in cases.items():
+        doc.h(2, f"Case: {case}", case)
+        readme = None
+        for root in ("verification", "validation"):
+            if (REPO_ROOT / root / case / "README.md").is_file():
+                readme = rel_repo / root / case / "README.md"
+        if readme:
+            doc.link(f"{case}: what it checks and why (README)", str(readme))
+        if data["gates"]:
+            doc.table(["gate", "measured", "", "limit", "status", "tier", "what it checks"],
+                      [[g["name"], g["value"], g["op"], g["limit"],
+                        "pass" if g["passed"] else "fail", g["tier"], g["doc"]]
+                       for g in data["gates"].values()], status_col=4)
+        if data["metrics"]:
+            doc.table(["metric", "value", "unit", "baseline tolerance", "tier", "meaning"],
+                      [[mm["name"], mm["value"], mm["unit"],
+                        ", ".join(x for x in (f"rtol {mm['rtol']}" if mm["rtol"] is not None
+                                              else "", f"atol {mm['atol']}" if mm["atol"]
+                                              is not None else "") if x),
+                        mm["tier"], mm["doc"]] for mm in data["metrics"].values()])
+        slopes = [[s["name"], s["kind"], s.get("label") or "", s["slope"]]
+                  for s in data["series"].values() if s.get("slope") is not None]
+        if slopes:
+            doc.table(["series", "kind", "label", "fitted log-log slope"], slopes)
+        if data["runs"]:
+            doc.table(["run", "status", "steps", "particles", "wall s",
+                       "particle-steps/s", "peak memory MB"],
+                      [[name, r.get("status", r["returncode"]), r.get("steps"),
+                        r.get("particles"), r.get("wall_seconds"),
+                        r.get("particle_steps_per_second"),
+                        (r.get("peak_memory_bytes") or 0) / 1e6 or None]
+                       for name, r in data["runs"].items()])
+        case_tests = _case_tests(session, case)
+        bad = [[k, v["outcome"], v["reason"]] for k, v in case_tests.items()
+               if v["outcome"] != "passed"]
+        if bad:
+            doc.table(["test", "outcome", "reason"], bad, status_col=1)
+        for fig in _figures(case, data, results, figdir):
+            doc.image(fig["file"], fig["caption"])
+
+    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>inchm V&amp;V report"
+            f"</title><style>{_CSS}</style></head><body>\n" + "\n".join(doc.html) +
+            "\n</body></html>\n")
+    (out / "index.html").write_text(page, encoding="utf-8")
+    (out / "index.md").write_text("\n".join(doc.md), encoding="utf-8")
+    (out / "session.json").write_text(json.dumps(
+        {k: v for k, v in session.items() if k != "tests"}, indent=1) + "\n", encoding="utf-8")
+    return out / "index.html"
