@@ -7,8 +7,10 @@ import pytest
 
 from verification import runs
 from verification.inchm_io import read_history, read_summary
+from verification.vv import record
 
 pytestmark = pytest.mark.quick
+CASE = record.case("conservation")
 
 runs.register("closed_box", "conservation/closed_box.toml")
 runs.register("closed_box_ledger", "conservation/closed_box.toml",
@@ -42,7 +44,8 @@ def test_ran_about_1000_steps(name):
 @pytest.mark.parametrize("name", VARIANTS)
 def test_mass_exact(name):
     run, summary, hist = _load(name)
-    assert summary["mass_error_rel"] == 0.0
+    assert CASE.gate(f"{name}: mass error", abs(summary["mass_error_rel"]), "<=", 0.0,
+                     "mass exact (constant particle masses)")
     assert np.all(hist["mass"] == hist["mass"][0])
     assert np.all(hist["particles"] == hist["particles"][0])
 
@@ -59,7 +62,14 @@ def test_energy_balance(name):
     print(f"{name}: max |energy imbalance|/E0 {drift:.2e}, summary "
           f"energy_error_rel {summary['energy_error_rel']:.2e}, "
           f"smoothing_to_ledger {led['smoothing_to_ledger']:.4g}")
-    assert drift <= ENERGY_GATE
+    CASE.drift_from_history(run)
+    CASE.run_info(run)
+    CASE.metric(f"{name}_steps", summary["steps"], rtol=0.0, doc="time steps")
+    CASE.metric(f"{name}_transfer_mismatch", led["transfer_mismatch"], rtol=1e-6,
+                doc="FLIP transfer mismatch returned to internal energy")
+    per_1000 = drift * 1000.0 / summary["steps"]
+    assert CASE.gate(f"{name}: worst |energy imbalance| / E0 per 1000 steps", per_1000, "<=",
+                     ENERGY_GATE, "closed problem: total energy to 1e-12 per 1000 steps")
     assert abs(summary["energy_error_rel"]) <= ENERGY_GATE
 
 
@@ -105,4 +115,9 @@ def test_momentum_equals_boundary_impulse(name):
     assert np.hypot(summary["ledger"]["boundary_impulse_x"],
                     summary["ledger"]["boundary_impulse_y"]) > 1e-4 * scale
     assert summary["momentum_error"] / scale <= MOMENTUM_GATE
-    assert worst <= MOMENTUM_GATE
+    assert CASE.gate(f"{name}: worst momentum error / scale", worst, "<=", MOMENTUM_GATE,
+                     "momentum change = wall impulse, every history row")
+
+
+def test_baseline():
+    record.check_baseline("conservation")

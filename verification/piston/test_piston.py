@@ -12,7 +12,10 @@ import pytest
 from verification.exact.riemann import RiemannProblem
 from verification.inchm_io import VERIFICATION_DIR, last_snapshot, read_history, read_summary, run_inchm
 
+from verification.vv import record
+
 pytestmark = pytest.mark.quick
+CASE = record.case("piston")
 UP, CELL, HEIGHT = 0.5, 1.0 / 128, 0.03125
 EXACT = RiemannProblem(rho_l=1, u_l=UP, p_l=1, rho_r=1, u_r=-UP, p_r=1, gamma=1.4, x0=0.0)
 
@@ -43,9 +46,14 @@ def test_post_shock_state_away_from_the_face(run):
     l1 = {k: float(np.mean(np.abs(snap[k][far] - e[k][far]))) for k in ("density", "pressure")}
     l1["velocity"] = float(np.mean(np.abs(snap["velocity"][far, 0] - e["velocity"][far])))
     print("piston L1 away from the face:", l1)
-    assert l1["density"] <= 2.9e-2
-    assert l1["velocity"] <= 2.4e-2
-    assert l1["pressure"] <= 4.7e-2
+    bounds = {"density": 2.9e-2, "velocity": 2.4e-2, "pressure": 4.7e-2}
+    ok = []
+    for k, bound in bounds.items():
+        CASE.metric(f"l1_{k}", l1[k], rtol=1e-6, doc=f"L1 {k} away from the face, 128 cells")
+        ok.append(CASE.gate(f"L1({k}) away from the face", l1[k], "<=", bound,
+                            "regression bound ~1.3x measured"))
+    CASE.profile("density", x, snap["density"], e["density"], "x", "density")
+    assert all(ok), l1
 
 
 def test_shock_position(run):
@@ -66,7 +74,10 @@ def test_shock_position(run):
     level = 0.5 * (1 + star.rho_r)
     shock = xs[np.where(rs > level)[0].max()]
     print(f"piston: shock at {shock:.4f}, exact {shock_exact:.4f}, {(shock - shock_exact) / CELL:+.2f} cells")
-    assert abs(shock - shock_exact) <= 2.5 * CELL
+    CASE.metric("shock_offset_cells", (shock - shock_exact) / CELL, rtol=1e-6,
+                doc="shock position - exact, in cells")
+    assert CASE.gate("|shock offset| in cells", abs(shock - shock_exact) / CELL, "<=", 2.5,
+                     "regression bound (start-up transient keeps it 1.8 cells behind)")
 
 
 def test_boundary_work_and_energy_ledger(run):
@@ -80,8 +91,17 @@ def test_boundary_work_and_energy_ledger(run):
     exact_work = star.p * UP * snap["time"] * HEIGHT
     work = summary["ledger"]["boundary_work"]
     print(f"piston: boundary work {work:.6e}, exact {exact_work:.6e}, {100 * (work / exact_work - 1):+.2f} %")
-    assert abs(work / exact_work - 1) <= 0.03
-    assert np.max(np.abs(hist["energy_imbalance"])) / hist["total_energy"][0] <= 1e-12
+    CASE.metric("work_error", work / exact_work - 1, rtol=1e-6, doc="piston work / exact - 1")
+    assert CASE.gate("|piston work / exact p* u_p t A - 1|", abs(work / exact_work - 1), "<=",
+                     0.03, "boundary work booked right (start-up transient allowed)")
+    imbalance = np.max(np.abs(hist["energy_imbalance"])) / hist["total_energy"][0]
+    assert CASE.gate("ledger balance (open problem): worst row / E0", imbalance, "<=", 1e-10,
+                     "open problem: E(t) - E(0) - boundary work balances to 1e-10")
+    assert imbalance <= 1e-12
     assert abs(summary["energy_error_rel"]) <= 1e-12
     # Momentum changes only by the reaction impulses of the piston and the walls.
     assert summary["momentum_error"] <= 1e-12 * summary["momentum_scale"]
+
+
+def test_baseline():
+    record.check_baseline("piston")
