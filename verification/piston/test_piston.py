@@ -12,10 +12,20 @@ import pytest
 from verification.exact.riemann import RiemannProblem
 from verification.inchm_io import VERIFICATION_DIR, last_snapshot, read_history, read_summary, run_inchm
 
+from verification import runs
 from verification.vv import record
 
 pytestmark = pytest.mark.quick
 CASE = record.case("piston")
+
+# Resolution ladder for the error-against-resolution and error-against-run-time plots
+# (strip 4 cells wide at every resolution, as at 128 cells).
+LADDER = (64, 128, 256, 512)
+for _n in LADDER:
+    _h = 1.0 / _n
+    runs.register(f"piston_{_n}", "piston/piston.toml",
+                  sets=[f"grid.cell={_h!r}", f"grid.y_max={4 * _h!r}",
+                        f"bodies.0.shape.y_max={4 * _h!r}"])
 UP, CELL, HEIGHT = 0.5, 1.0 / 128, 0.03125
 EXACT = RiemannProblem(rho_l=1, u_l=UP, p_l=1, rho_r=1, u_r=-UP, p_r=1, gamma=1.4, x0=0.0)
 
@@ -101,6 +111,41 @@ def test_boundary_work_and_energy_ledger(run):
     assert abs(summary["energy_error_rel"]) <= 1e-12
     # Momentum changes only by the reaction impulses of the piston and the walls.
     assert summary["momentum_error"] <= 1e-12 * summary["momentum_scale"]
+
+
+def test_ladder():
+    """L1 errors away from the face fall under refinement. A captured shock should converge at
+    about first order in L1; measured at 7a58605: density 0.60/0.68/0.72, pressure
+    0.59/0.67/0.71, velocity 0.70/0.79/0.48 (64..512 cells) -- below 1: the FLIP velocity
+    noise behind the shock and the start-up over-compression at the face (whose mass keeps the
+    shock ~1.8 cells back) do not shrink as fast as h. Gate: order >= 0.3 on every pair (the
+    error keeps falling; a scheme that stops converging fails); the shortfall is in README."""
+    errs, wall, h = {"density": [], "velocity": [], "pressure": []}, [], []
+    for n in LADDER:
+        run = runs.get(f"piston_{n}").check_ok()
+        CASE.run_info(run)
+        snap = last_snapshot(run.out)
+        t, x = snap["time"], snap["position"][:, 0]
+        e = exact_lab(x, t)
+        far = x > UP * t + 4.0 / n
+        for k in ("density", "pressure"):
+            errs[k].append(float(np.mean(np.abs(snap[k][far] - e[k][far]))))
+        errs["velocity"].append(float(np.mean(np.abs(snap["velocity"][far, 0] - e["velocity"][far]))))
+        wall.append(read_summary(run.out)["wall_seconds"])
+        h.append(1.0 / n)
+    ok = []
+    for k, v in errs.items():
+        CASE.series(f"convergence_{k}", h, v, "cell size h", "L1 error (away from the face)",
+                    "convergence", label=f"L1 {k}")
+        CASE.series(f"work_precision_{k}", wall, v, "solver wall seconds", "L1 error",
+                    "work_precision", label=f"L1 {k}")
+        orders = [float(np.log2(a / b)) for a, b in zip(v, v[1:])]
+        print(f"piston L1 {k}: {['%.3e' % x for x in v]}, orders {['%.2f' % o for o in orders]}")
+        for o, n in zip(orders, LADDER[1:]):
+            ok.append(CASE.gate(f"L1({k}) order {n // 2}->{n}", o, ">=", 0.3,
+                                "keeps converging (about 1 expected for a captured shock; "
+                                "0.5-0.8 measured)"))
+    assert all(ok)
 
 
 def test_baseline():
