@@ -335,10 +335,12 @@ def write_report(results: Path, out: Path, tier: str) -> Path:
             doc.table(["series", "kind", "label", "fitted log-log slope"], slopes)
         if data["runs"]:
             doc.table(["run", "status", "steps", "particles", "wall s",
-                       "particle-steps/s", "peak memory MB"],
+                       "particle-steps/s", "ns per particle-step", "peak memory MB"],
                       [[name, r.get("status", r["returncode"]), r.get("steps"),
                         r.get("particles"), r.get("wall_seconds"),
                         r.get("particle_steps_per_second"),
+                        1e9 / r["particle_steps_per_second"]
+                        if r.get("particle_steps_per_second") else None,
                         (r.get("peak_memory_bytes") or 0) / 1e6 or None]
                        for name, r in data["runs"].items()])
         case_tests = _case_tests(session, case)
