@@ -33,6 +33,11 @@ class Eos {
   /// by pressure). Throws InputError-free std::domain_error if it has no solution.
   virtual double energy_from_pressure(double rho, double p) const = 0;
   virtual std::string name() const = 0;
+  /// Reference (unstressed) density rho0 [g/cm^3]; 0 when the model has none (ideal gas).
+  virtual double reference_density() const { return 0.0; }
+  /// Reference bulk modulus K0 = rho0 c0^2 [100 GPa] (strength models derive G from it and
+  /// Poisson's ratio); 0 when the model has none.
+  virtual double reference_bulk_modulus() const { return 0.0; }
 };
 
 struct EosEntry {

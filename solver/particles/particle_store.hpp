@@ -27,6 +27,22 @@ struct ParticleStore {
   std::vector<std::int32_t> material;  ///< index into the scene's materials
   std::vector<std::int32_t> id;        ///< stable id, kept through removals (for tracking)
 
+  // Optional: the Lagrangian label X (position at t = 0), allocated only when a body force
+  // needs it (the manufactured wave); snapshot dataset "initial_position".
+  bool has_labels = false;
+  std::vector<double> label_x, label_y;  ///< [cm]
+
+  // Optional: solids (allocated only when a material has a strength model; gas-only scenes
+  // carry none). State, written to snapshots ("stress_deviator" N x 3 = xx, yy, xy, plus the
+  // derived "stress_deviator_tt", "plastic_strain", "plastic_strain_rate"):
+  bool has_strength = false;
+  std::vector<double> dev_xx, dev_yy, dev_xy;  ///< stress deviator S^n; S_tt = -(S_xx + S_yy) [100 GPa]
+  std::vector<double> plastic_strain;          ///< equivalent plastic strain [1]
+  std::vector<double> plastic_strain_rate;     ///< its rate over the last step [1/us]
+  // ... and per-step work arrays:
+  std::vector<double> dev_half_xx, dev_half_yy, dev_half_xy;  ///< S* at n+1/2 (+ lambda2 dev D) in force and work
+  std::vector<double> yield_stress, shear_modulus;            ///< Y, G at n from the strength model [100 GPa]
+
   // Per-step work arrays (not written to snapshots).
   std::vector<double> div_n;         ///< div v at time n from node velocities [1/us]
   std::vector<double> stress_half;   ///< P + q at n+1/2 used in force and work [100 GPa]

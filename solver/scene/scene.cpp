@@ -6,6 +6,8 @@
 
 #include "eos/eos.hpp"
 #include "scene/scene_specs.hpp"
+#include "strength/strength.hpp"
+#include "sources/body_force.hpp"
 
 namespace inchm::scene {
 namespace {
@@ -112,6 +114,28 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
   return r;
 }
 
+/// The optional [materials.strength] sub-table: a model from the strength registry, validated
+/// now (with the material's EOS, which gives K = rho0 c0^2 and rho0), not at run time.
+std::optional<Block> read_strength(const toml::table& material, const std::string& path, const std::string& file,
+                                   const Eos& eos) {
+  if (!material.get("strength")) return std::nullopt;
+  const auto& table = sub_table(material, "strength", path, file);
+  const toml::node* type = table.get("type");
+  if (!type || !type->is_string())
+    throw InputError(where_of(table, file), "'" + path + ".strength.type' is required");
+  const std::string name = type->as_string()->get();
+  const auto& reg = strength_registry();
+  auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == name; });
+  if (it == reg.end()) {
+    std::string known;
+    for (const auto& e : reg) known += " \"" + e.first + "\"";
+    throw InputError(where_of(*type, file), "unknown strength model \"" + name + "\" (known:" + known + ")");
+  }
+  Block block = read_block(table, *it->second.spec, file, path + ".strength");
+  it->second.make(block, eos);
+  return block;
+}
+
 BoundaryKind boundary_kind(const std::string& s) {
   if (s == "wall") return BoundaryKind::Wall;
   if (s == "symmetry") return BoundaryKind::Symmetry;
@@ -192,11 +216,13 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   Scene s;
   s.file = file;
   s.overrides = overrides;
-  const std::vector<std::string> known{"run", "grid", "numerics", "viscosity", "boundaries", "output", "materials", "bodies"};
+  const std::vector<std::string> known{"run",    "grid",      "numerics", "viscosity", "boundaries",
+                                       "output", "materials", "bodies",   "body_force", "monitors"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
       throw InputError(where_of(node, file), "unknown block '" + std::string(key.str()) +
-                                                 "' (expected run, grid, numerics, viscosity, boundaries, output, materials, bodies)");
+                                                 "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
+                                                 "bodies, body_force, monitors)");
   }
   auto table_or_empty = [&](const std::string& name, bool required) -> const toml::table& {
     static const toml::table empty;
@@ -260,6 +286,10 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
       s.boundaries.fail(key, "\"axis\" is only for y_min of an axisymmetric grid");
     if (b.kind != BoundaryKind::Piston && b.velocity != 0.0)
       s.boundaries.fail(key + "_velocity", "only a piston side takes a velocity");
+    b.friction = s.boundaries.real(key + "_friction");
+    if (b.friction < 0.0) s.boundaries.fail(key + "_friction", "must be >= 0");
+    if (b.kind != BoundaryKind::Wall && b.friction != 0.0)
+      s.boundaries.fail(key + "_friction", "only a wall side takes a friction coefficient");
   }
   if (s.geometry.axisymmetric() && s.side(Side::YMin).kind != BoundaryKind::Axis)
     s.boundaries.fail("y_min", "an axisymmetric grid needs y_min = \"axis\"");
@@ -277,7 +307,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   for (std::size_t k = 0; k < mat_array.size(); ++k) {
     const auto& t = *mat_array.get(k)->as_table();
     const std::string path = "materials." + std::to_string(k);
-    Block mb = read_block(t, specs::material(), file, path, {"eos"});
+    Block mb = read_block(t, specs::material(), file, path, {"eos", "strength"});
     const std::string& name = mb.text("name");
     if (std::find(s.material_names.begin(), s.material_names.end(), name) != s.material_names.end())
       mb.fail("name", "duplicate material name '" + name + "'");
@@ -294,7 +324,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
       throw InputError(where_of(*type, file), "unknown EOS type \"" + eos_name + "\" (known:" + known_eos + ")");
     }
     s.eos_blocks.push_back(read_block(eos_table, *it->second.spec, file, path + ".eos"));
-    it->second.make(s.eos_blocks.back());  // validate parameters now, not at run time
+    const auto eos = it->second.make(s.eos_blocks.back());  // validate parameters now, not at run time
+    s.strength_blocks.push_back(read_strength(t, path, file, *eos));
     s.material_names.push_back(name);
     s.material_blocks.push_back(std::move(mb));
   }
@@ -345,6 +376,37 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     s.bodies.push_back(std::move(body));
     s.body_blocks.push_back(std::move(bb));
   }
+
+  // Body force (optional): the block's spec depends on its type, like a shape's.
+  if (const toml::node* bf = root.get("body_force")) {
+    if (!bf->is_table()) throw InputError(where_of(*bf, file), "'body_force' must be a table [body_force]");
+    const auto& t = *bf->as_table();
+    const toml::node* type = t.get("type");
+    if (!type || !type->is_string())
+      throw InputError(where_of(t, file), "'body_force.type' is required: \"gravity\" or \"manufactured_wave\"");
+    s.body_force_type = type->as_string()->get();
+    if (s.body_force_type != "gravity" && s.body_force_type != "manufactured_wave")
+      throw InputError(where_of(*type, file), "'body_force.type' must be \"gravity\" or \"manufactured_wave\", got \"" +
+                                                  s.body_force_type + "\"");
+    s.body_force = read_block(t, s.body_force_type == "gravity" ? specs::gravity() : specs::manufactured_wave(), file,
+                              "body_force");
+    make_body_force(s);  // validate against the rest of the scene now, not at run time
+  }
+
+  // Monitors (optional): [[monitors]] tables, each with its type's keys.
+  if (const toml::node* mons = root.get("monitors")) {
+    if (!mons->is_array_of_tables())
+      throw InputError(where_of(*mons, file), "'monitors' must be an array of tables [[monitors]]");
+    const auto& arr = *mons->as_array();
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      const auto& t = *arr.get(k)->as_table();
+      const toml::node* type = t.get("type");
+      if (!type || !type->is_string() || type->as_string()->get() != "rod_impact")
+        throw InputError(where_of(type ? *type : static_cast<const toml::node&>(t), file),
+                         "'monitors.type' must be \"rod_impact\"");
+      s.monitor_blocks.push_back(read_block(t, specs::rod_impact(), file, "monitors." + std::to_string(k)));
+    }
+  }
   return s;
 }
 
@@ -355,9 +417,12 @@ std::string Scene::effective_toml() const {
   for (const auto& o : overrides) os << "# override: --set " << o << "\n";
   for (const Block* b : {&run, &grid, &numerics, &viscosity, &boundaries, &output})
     os << "\n[" << b->path() << "]\n" << b->to_toml();
+  if (!body_force_type.empty()) os << "\n[body_force]\n" << body_force.to_toml();
+  for (const auto& m : monitor_blocks) os << "\n[[monitors]]\n" << m.to_toml();
   for (std::size_t k = 0; k < material_blocks.size(); ++k) {
     os << "\n[[materials]]\n" << material_blocks[k].to_toml();
     os << "[materials.eos]\n" << eos_blocks[k].to_toml();
+    if (strength_blocks[k]) os << "[materials.strength]\n" << strength_blocks[k]->to_toml();
   }
   // Shapes are listed in reading order; each body's shape blocks follow it (subtractions after
   // their parent), so the nesting can be rebuilt from the paths.
@@ -384,9 +449,15 @@ std::string scene_reference_markdown() {
                              &specs::boundaries(), &specs::output(), &specs::material()})
     os << block_reference_markdown(*b);
   for (const auto& [name, entry] : eos_registry()) os << block_reference_markdown(*entry.spec);
+  os << "Optional `[materials.strength]` sub-table (absent: no strength, the material is a fluid), one of:\n\n";
+  for (const auto& [name, entry] : strength_registry()) os << block_reference_markdown(*entry.spec);
   for (const BlockSpec* b : {&specs::body(), &specs::rectangle(), &specs::disc(), &specs::polygon()})
     os << block_reference_markdown(*b);
   os << "A shape may subtract others: `[[bodies.shape.subtract]]` tables with the same keys as a shape.\n";
+  os << "\nOptional `[body_force]` block (absent: no body force), one of:\n\n";
+  for (const BlockSpec* b : {&specs::gravity(), &specs::manufactured_wave()}) os << block_reference_markdown(*b);
+  os << "\n## Monitors\n\nMeasurements during the run: `[[monitors]]` tables; their numbers go to summary.json `metrics`.\n\n";
+  os << block_reference_markdown(specs::rod_impact());
   return os.str();
 }
 

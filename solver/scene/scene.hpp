@@ -9,6 +9,7 @@
 /// checked exactly like file keys.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ const char* side_name(Side s);
 struct BoundarySetting {
   BoundaryKind kind = BoundaryKind::Wall;
   double velocity = 0;  ///< piston: prescribed normal velocity, positive into the domain [cm/us]
+  double friction = 0;  ///< wall: Coulomb coefficient mu (0 = free slip)
 };
 
 /// A 2D region: a primitive minus any number of subtracted regions.
@@ -57,6 +59,11 @@ struct Scene {
   // Validated blocks, kept for the effective scene.
   Block run, grid, numerics, viscosity, boundaries, output;
   std::vector<Block> material_blocks, eos_blocks, body_blocks, shape_blocks;
+  /// [materials.strength] per material; empty where the material has no strength (a fluid).
+  std::vector<std::optional<Block>> strength_blocks;
+  Block body_force;              ///< [body_force], when body_force_type is not empty
+  std::string body_force_type;   ///< "gravity" | "manufactured_wave" | "" (none)
+  std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
   std::vector<std::string> overrides;
 
   // Resolved settings.

@@ -76,14 +76,18 @@ const BlockSpec& viscosity() {
 
 const BlockSpec& boundaries() {
   static const BlockSpec s{"boundaries",
-      "Per side: wall (reflecting, free slip), symmetry (same as wall), axis (y_min of an axisymmetric grid), "
+      "Per side: wall (reflecting; free slip unless given a Coulomb friction coefficient), symmetry (same as wall), axis (y_min of an axisymmetric grid), "
       "outflow (particles leaving are removed and booked in the ledger), piston (prescribed normal velocity).",
       {c("x_min", "\"wall\"", kSideKinds, "left side"), c("x_max", "\"wall\"", kSideKinds, "right side"),
        c("y_min", "\"wall\"", kSideKinds, "bottom side"), c("y_max", "\"wall\"", kSideKinds, "top side"),
        q("x_min_velocity", "0", units::velocity(), "piston speed into the domain at x_min"),
        q("x_max_velocity", "0", units::velocity(), "piston speed into the domain at x_max"),
        q("y_min_velocity", "0", units::velocity(), "piston speed into the domain at y_min"),
-       q("y_max_velocity", "0", units::velocity(), "piston speed into the domain at y_max")}};
+       q("y_max_velocity", "0", units::velocity(), "piston speed into the domain at y_max"),
+       q("x_min_friction", "0", units::dimensionless(), "wall at x_min: Coulomb friction coefficient (0 = free slip)"),
+       q("x_max_friction", "0", units::dimensionless(), "wall at x_max: Coulomb friction coefficient (0 = free slip)"),
+       q("y_min_friction", "0", units::dimensionless(), "wall at y_min: Coulomb friction coefficient (0 = free slip)"),
+       q("y_max_friction", "0", units::dimensionless(), "wall at y_max: Coulomb friction coefficient (0 = free slip)")}};
   return s;
 }
 
@@ -96,7 +100,9 @@ const BlockSpec& output() {
 }
 
 const BlockSpec& material() {
-  static const BlockSpec s{"materials", "A material: a name and an EOS sub-table [materials.eos] with its type.",
+  static const BlockSpec s{"materials",
+      "A material: a name, an EOS sub-table [materials.eos] with its type and, for a solid, a strength sub-table "
+      "[materials.strength] with its type (absent: a fluid, no stress deviator).",
       {t("name", "", "material name, used by bodies")}};
   return s;
 }
@@ -138,6 +144,52 @@ const BlockSpec& polygon() {
   static const BlockSpec s{"bodies.shape (type = \"polygon\")", "Simple polygon (even-odd rule).",
       {c("type", "", {"polygon"}, "shape type"),
        l("points", "", units::length(), "vertices as a flat list x0, y0, x1, y1, ... (at least 3)")}};
+  return s;
+}
+
+const BlockSpec& gravity() {
+  static const BlockSpec s{"body_force (type = \"gravity\")",
+      "Uniform gravity: rho g in the momentum equation (node force sum_p S_ip m_p g; its work is booked as "
+      "body_force_work). Axisymmetric: along the axis only.",
+      {c("type", "", {"gravity"}, "body-force model"),
+       l("acceleration", "", units::acceleration(), "g = [g_x, g_y] (e.g. [0, \"-9.81 m/s^2\"])")}};
+  return s;
+}
+
+const BlockSpec& manufactured_wave() {
+  static const BlockSpec s{"body_force (type = \"manufactured_wave\")",
+      "Source of the manufactured solution x = X + A (1 - cos omega t) (sin kX cos kY, cos kX sin kY) of an "
+      "isentropic ideal gas (verification/mms): g = Du/Dt + grad p / rho at each particle's label X. The scene must "
+      "match it: ideal gas with this gamma, bodies at rest with this density and pressure, wall/axis sides on "
+      "multiples of pi / k.",
+      {c("type", "", {"manufactured_wave"}, "body-force model"),
+       q("amplitude", "1e-4", units::length(), "A: displacement amplitude (the displacement peaks at 2 A)"),
+       q("angular_frequency", "6.283185307179586", units::rate(), "omega"),
+       q("wavenumber", "3.141592653589793", units::Dimension{-1, 0, 0, 0}, "k; the sides must lie on multiples of pi / k"),
+       q("gamma", "1.4", units::dimensionless(), "ratio of specific heats of the gas (must match the material)"),
+       q("density", "1.0", units::density(), "rho0 of the gas at rest (must match the bodies)"),
+       q("pressure", "1.0", units::pressure(), "p0 of the gas at rest (must match the bodies)")}};
+  return s;
+}
+
+const BlockSpec& rod_impact() {
+  static const BlockSpec s{"monitors (type = \"rod_impact\")",
+      "A rod hitting a rigid wall (Taylor test): length along the wall normal, impact-face radius, time of arrest, "
+      "final profile (rod_profile.csv) and history (rod_history.csv); summary.json metrics.<name>. Can end the run "
+      "once the rod is at rest or has left the wall (checked after arrest, i.e. once its momentum towards the wall "
+      "is no longer positive).",
+      {c("type", "", {"rod_impact"}, "monitor type"),
+       t("name", "\"\"", "key under summary.json metrics (default: the type)"),
+       t("material", "\"\"", "material whose particles form the rod (empty: all particles)"),
+       c("wall", "\"x_min\"", {"x_min", "x_max", "y_min", "y_max"}, "side of the grid the rod hits (a wall)"),
+       c("stop", "\"rest_or_rebound\"", {"rest_or_rebound", "never"},
+         "end the run when the rod is at rest (kinetic energy < rest_fraction of the initial) or has left the wall "
+         "(moving away with a gap of half a cell), plus averaging_time; never: run to end_time"),
+       q("rest_fraction", "0.01", units::dimensionless(), "kinetic-energy fraction below which the rod is at rest"),
+       q("averaging_time", "0", units::time(),
+         "after the stop criterion, run this long and report the time-averaged length (elastic ringing)"),
+       q("face_band", "2", units::dimensionless(),
+         "particles whose domain reaches within this many cells of the wall form the impact face")}};
   return s;
 }
 

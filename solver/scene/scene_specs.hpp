@@ -17,5 +17,8 @@ const BlockSpec& body();
 const BlockSpec& rectangle();
 const BlockSpec& disc();
 const BlockSpec& polygon();
+const BlockSpec& gravity();
+const BlockSpec& manufactured_wave();
+const BlockSpec& rod_impact();
 
 }  // namespace inchm::scene::specs

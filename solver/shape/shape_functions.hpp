@@ -45,8 +45,18 @@ inline double hat_integral(double xi) {
 
 /// 1D weights of the nodes first..first+count-1 for a particle at xp of half-width l.
 /// Node k sits at x0 + (first + k) h. Returns count. Inline: it is the innermost hot call.
+///
+/// `exact_edges` (set for scenes with solids): the first node's weight, whose domain overlap
+/// is the tail of its hat, is computed as 0.5 (1 - xi)^2 - 0.5 (1 - xi_r)^2 instead of
+/// M(xi_r) - M(xi), which cancels: when the domain edge lies within ~1e-8 h of the node's
+/// support edge, the difference rounds to 0 while the gradient (1 - xi) / 2l does not, and a
+/// node with (nearly) no mass gets a force; its velocity f / m then is garbage (measured: a
+/// 1e14 cm/us node velocity and a blow-up at the first contact of two elastoplastic bodies,
+/// where free-surface particles carry normal stress). Both forms are the same in exact
+/// arithmetic; gas scenes keep the original arithmetic so their results stay bit-identical.
 inline int shape_weights_1d(ShapeKind kind, double xp, double l, double x0, double h, int& first,
-                     std::array<double, kMaxNodes1d>& w, std::array<double, kMaxNodes1d>& dw) {
+                     std::array<double, kMaxNodes1d>& w, std::array<double, kMaxNodes1d>& dw,
+                     bool exact_edges = false) {
   w.fill(0.0);
   dw.fill(0.0);
   const double inv_h = 1.0 / h;
@@ -75,6 +85,62 @@ inline int shape_weights_1d(ShapeKind kind, double xp, double l, double x0, doub
     w[k] = scale * (detail::hat_integral(right - node) - detail::hat_integral(left - node));
     dw[k] = dscale * (detail::hat(right - node) - detail::hat(left - node));
   }
+  if (exact_edges) {
+    // left - first is in [0, 1): both ends of the overlap on the hat's descending side.
+    const double tail_left = 1.0 - (left - first), tail_right = std::max(0.0, 1.0 - (right - first));
+    w[0] = scale * 0.5 * (tail_left * tail_left - tail_right * tail_right);
+  }
+  return count;
+}
+
+/// GIMP weights in the radial direction of an axisymmetric grid, averaged over the particle's
+/// torus volume rather than its cross-section:
+///   w[k]  = int N_k(y) y dy / (2 l y_p),   dw[k] = int N_k'(y) y dy / (2 l y_p)   over [y_p - l, y_p + l],
+/// the exact weights of the mass projection, int rho N dV, and of the force, int sigma grad N dV,
+/// for a particle of volume V_p = 2 pi y_p (2 l_x)(2 l). The plain area average (the cross-section
+/// weights) only equals them when y is constant over the domain; with it, a uniform pressure gave
+/// an axial force on the axis nodes wrong by ~11 % (a patch-test failure, found by the axisymmetric
+/// manufactured solution: its velocity converged at first order). `w_area` keeps the area average:
+/// the hoop term is int sigma_tt N / y dV = 2 pi int sigma_tt N dA, i.e. V_p / y_p times it.
+/// The first node (domain on its hat's descending side) is computed in tail form, as in
+/// shape_weights_1d's exact_edges, so a barely touched node gets a weight, not 0 with a gradient.
+inline int radial_weights_1d(double yp, double l, double y0, double h, int& first, std::array<double, kMaxNodes1d>& w,
+                             std::array<double, kMaxNodes1d>& dw, std::array<double, kMaxNodes1d>& w_area) {
+  const int count = shape_weights_1d(ShapeKind::Gimp, yp, l, y0, h, first, w_area, dw, true);
+  auto Q = [](double xi) {  // int_{-1}^{xi} hat(t) t dt
+    if (xi <= -1.0) return 0.0;
+    if (xi <= 0.0) return xi * xi / 2 + xi * xi * xi / 3 - 1.0 / 6;
+    if (xi <= 1.0) return -1.0 / 6 + xi * xi / 2 - xi * xi * xi / 3;
+    return 0.0;
+  };
+  auto R = [](double xi) {  // int_{-1}^{xi} hat'(t) t dt
+    if (xi <= -1.0) return 0.0;
+    if (xi <= 0.0) return xi * xi / 2 - 0.5;
+    if (xi <= 1.0) return -0.5 - xi * xi / 2;
+    return -1.0;
+  };
+  // The torus volume lives at y >= 0: a domain reaching over the axis (y0 = 0 on an axisymmetric
+  // grid) is integrated over its part above it, normalised by that part's own volume.
+  const double lo = std::max(yp - l, 0.0), hi = yp + l;
+  const double inv_h = 1.0 / h, left = (lo - y0) * inv_h, right = (hi - y0) * inv_h;
+  const double norm = 2.0 / (hi * hi - lo * lo);
+  w.fill(0.0);
+  dw.fill(0.0);
+  for (int k = 0; k < count; ++k) {
+    const double node = first + k, yj = y0 + node * h;
+    const double a = left - node, b = right - node;
+    w[k] = norm * (h * yj * (detail::hat_integral(b) - detail::hat_integral(a)) + h * h * (Q(b) - Q(a)));
+    dw[k] = norm * (yj * (detail::hat(b) - detail::hat(a)) + h * (R(b) - R(a)));
+  }
+  // The node whose hat the domain leaves on its descending side, tail form: with u = 1 - t over
+  // [u_r, u_l], int u (y_j + h (1 - u)) h du (no overlap when u_l <= 0).
+  const int tail = static_cast<int>(std::floor(left));
+  if (tail >= first && tail < first + count) {
+    const double ul = 1.0 - (left - tail), ur = std::max(0.0, 1.0 - (right - tail));
+    const double yt = y0 + tail * h;
+    if (ul > 0.0)
+      w[tail - first] = norm * h * ((yt + h) * 0.5 * (ul * ul - ur * ur) - h * (ul * ul * ul - ur * ur * ur) / 3.0);
+  }
   return count;
 }
 
@@ -83,6 +149,7 @@ struct ShapeCache {
   std::vector<std::int32_t> first_i, first_j;  ///< first node index per direction
   std::vector<std::uint8_t> count_i, count_j;  ///< nodes per direction
   std::vector<double> wx, dwx, wy, dwy;        ///< kMaxNodes1d entries per particle; dw in [1/cm]
+  std::vector<double> wy_area;                 ///< area-averaged y weights (the hoop term; = wy when planar)
   void resize(std::size_t n);
 };
 

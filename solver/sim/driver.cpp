@@ -17,6 +17,7 @@
 #include "io/json.hpp"
 #include "io/snapshot.hpp"
 #include "io/xdmf.hpp"
+#include "monitors/monitor.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/simulation.hpp"
 #include "stages/stages.hpp"
@@ -47,11 +48,13 @@ struct Balance {
 Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& b) {
   Balance out;
   out.mass_error_rel = (now.mass + l.outflow_mass - b.mass) / b.mass;
-  const double px = now.momentum_x + l.outflow_momentum_x - b.momentum_x - l.boundary_impulse_x;
-  const double py = now.momentum_y + l.outflow_momentum_y - b.momentum_y - l.boundary_impulse_y;
+  const double px =
+      now.momentum_x + l.outflow_momentum_x - b.momentum_x - l.boundary_impulse_x - l.body_force_impulse_x;
+  const double py =
+      now.momentum_y + l.outflow_momentum_y - b.momentum_y - l.boundary_impulse_y - l.body_force_impulse_y;
   out.momentum_error = std::hypot(px, py);
   out.energy_imbalance = now.total_energy() - (b.energy + l.boundary_work - l.outflow_energy - l.smoothing_to_ledger +
-                                               l.energy_floor_added);
+                                               l.energy_floor_added + l.body_force_work);
   const double scale = std::max({std::abs(b.energy), std::abs(now.total_energy()), 1e-300});
   out.energy_error_rel = out.energy_imbalance / scale;
   return out;
@@ -70,7 +73,8 @@ class OutputFolder {
     history_ << "step,time,dt,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,total_energy,"
                 "boundary_work,boundary_impulse_x,boundary_impulse_y,smoothing_dissipation,smoothing_to_ledger,"
                 "transfer_mismatch,outflow_mass,outflow_momentum_x,outflow_momentum_y,outflow_energy,"
-                "energy_floor_added,energy_floor_count,energy_imbalance,particles\n";
+                "energy_floor_added,energy_floor_count,energy_imbalance,particles,body_force_work,"
+                "body_force_impulse_x,body_force_impulse_y,friction_work\n";
     history_.precision(17);
     materials_.open(dir_ / "materials.csv");
     materials_ << "step,time,material,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,x_min,x_max,y_min,"
@@ -87,7 +91,8 @@ class OutputFolder {
              << l.smoothing_dissipation << ',' << l.smoothing_to_ledger << ',' << l.transfer_mismatch << ','
              << l.outflow_mass << ',' << l.outflow_momentum_x << ',' << l.outflow_momentum_y << ','
              << l.outflow_energy << ',' << l.energy_floor_added << ',' << l.energy_floor_count << ','
-             << bal.energy_imbalance << ',' << t.particles << '\n';
+             << bal.energy_imbalance << ',' << t.particles << ',' << l.body_force_work << ','
+             << l.body_force_impulse_x << ',' << l.body_force_impulse_y << ',' << l.friction_work << '\n';
     for (std::size_t m = 0; m + 1 < sums.size(); ++m) {
       const auto& s = sums[m];
       materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ','
@@ -107,7 +112,7 @@ class OutputFolder {
       velocity[2 * p] = ps.u[p], velocity[2 * p + 1] = ps.w[p];
       half[2 * p] = ps.half_x[p], half[2 * p + 1] = ps.half_y[p];
     }
-    const std::vector<io::FieldView> fields{
+    std::vector<io::FieldView> fields{
         {"position", position.data(), n, 2, "cm"},
         {"velocity", velocity.data(), n, 2, "cm/us"},
         {"density", ps.density.data(), n, 1, "g/cm^3"},
@@ -119,6 +124,25 @@ class OutputFolder {
         {"domain_half_width", half.data(), n, 2, "cm"},
         {"velocity_divergence", ps.div_n.data(), n, 1, "1/us"},
     };
+    std::vector<double> labels;
+    if (ps.has_labels) {  // the body force needs them to continue bit for bit
+      labels.resize(2 * n);
+      for (std::size_t p = 0; p < n; ++p) labels[2 * p] = ps.label_x[p], labels[2 * p + 1] = ps.label_y[p];
+      fields.push_back({"initial_position", labels.data(), n, 2, "cm"});
+    }
+    std::vector<double> deviator, deviator_tt;
+    if (ps.has_strength) {  // solids: the deviator and plastic strain are state (restart needs them)
+      deviator.resize(3 * n);
+      deviator_tt.resize(n);
+      for (std::size_t p = 0; p < n; ++p) {
+        deviator[3 * p] = ps.dev_xx[p], deviator[3 * p + 1] = ps.dev_yy[p], deviator[3 * p + 2] = ps.dev_xy[p];
+        deviator_tt[p] = -(ps.dev_xx[p] + ps.dev_yy[p]);  // derived (traceless), for readers; not read back
+      }
+      fields.push_back({"stress_deviator", deviator.data(), n, 3, "100 GPa"});
+      fields.push_back({"stress_deviator_tt", deviator_tt.data(), n, 1, "100 GPa"});
+      fields.push_back({"plastic_strain", ps.plastic_strain.data(), n, 1, "1"});
+      fields.push_back({"plastic_strain_rate", ps.plastic_strain_rate.data(), n, 1, "1/us"});
+    }
     const std::vector<io::IntFieldView> ints{{"material", ps.material.data(), n}, {"id", ps.id.data(), n}};
     io::SnapshotAttributes attr;
     attr.time = sim_.time;
@@ -138,6 +162,10 @@ class OutputFolder {
                     {"ledger_outflow_energy", l.outflow_energy},
                     {"ledger_energy_floor_added", l.energy_floor_added},
                     {"ledger_energy_floor_count", static_cast<double>(l.energy_floor_count)},
+                    {"ledger_body_force_work", l.body_force_work},
+                    {"ledger_body_force_impulse_x", l.body_force_impulse_x},
+                    {"ledger_body_force_impulse_y", l.body_force_impulse_y},
+                    {"ledger_friction_work", l.friction_work},
                     {"initial_mass", base.mass},
                     {"initial_momentum_x", base.momentum_x},
                     {"initial_momentum_y", base.momentum_y},
@@ -232,6 +260,36 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool with
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       throw InputError(where, "dump refers to material " + std::to_string(m) + " but the scene has " +
                                   std::to_string(sim.materials.size()));
+  if (ps.has_labels) {
+    // The body force evaluates each particle at its label. A dump that has them (restarts, or
+    // an initial state from another program) gives them; an initial state at t = 0 may omit
+    // them (its positions are the labels); later than t = 0 they cannot be guessed.
+    if (snap.real_fields.count("initial_position")) {
+      const auto& lab = field("initial_position", 2);
+      ps.label_x.resize(n), ps.label_y.resize(n);
+      for (std::size_t p = 0; p < n; ++p) ps.label_x[p] = lab[2 * p], ps.label_y[p] = lab[2 * p + 1];
+    } else if (!with_ledger && snap.attributes.time == 0.0) {
+      ps.label_x = ps.x;
+      ps.label_y = ps.y;
+    } else {
+      throw InputError(where, "the body force needs the particles' labels: dump has no dataset 'initial_position'");
+    }
+  }
+  if (ps.has_strength) {
+    // Solids: S = (xx, yy, xy), plastic strain and its rate are state; a restart needs them,
+    // an initial state may omit them (unstressed, no plastic strain).
+    if (snap.real_fields.count("stress_deviator")) {
+      const auto& d = field("stress_deviator", 3);
+      for (std::size_t p = 0; p < n; ++p) ps.dev_xx[p] = d[3 * p], ps.dev_yy[p] = d[3 * p + 1], ps.dev_xy[p] = d[3 * p + 2];
+    } else if (with_ledger) {
+      throw InputError(where, "restart dump has no dataset 'stress_deviator' (the scene has a strength model)");
+    }
+    for (auto [name, target] : {std::pair{"plastic_strain", &ps.plastic_strain},
+                                std::pair{"plastic_strain_rate", &ps.plastic_strain_rate}}) {
+      if (snap.real_fields.count(name)) *target = field(name, 1);
+      else if (with_ledger) throw InputError(where, std::string("restart dump has no dataset '") + name + "'");
+    }
+  }
   ps.resize(n);  // work arrays
   sim.time = snap.attributes.time;
   sim.index_materials();
@@ -257,6 +315,14 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool with
   l.outflow_energy = number("ledger_outflow_energy");
   l.energy_floor_added = number("ledger_energy_floor_added");
   l.energy_floor_count = static_cast<long>(number("ledger_energy_floor_count"));
+  if (sim.body_force) {  // dumps of runs without a body force need not carry these
+    l.body_force_work = number("ledger_body_force_work");
+    l.body_force_impulse_x = number("ledger_body_force_impulse_x");
+    l.body_force_impulse_y = number("ledger_body_force_impulse_y");
+  }
+  bool friction = false;  // likewise, dumps of runs without wall friction need not carry it
+  for (const auto& b : sim.boundaries) friction = friction || b.friction > 0.0;
+  if (friction) l.friction_work = number("ledger_friction_work");
   base.mass = number("initial_mass");
   base.momentum_x = number("initial_momentum_x");
   base.momentum_y = number("initial_momentum_y");
@@ -291,6 +357,9 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
       base.momentum_scale += sim.particles.mass[p] *
                              (std::hypot(sim.particles.u[p], sim.particles.w[p]) + sim.particles.sound_speed[p]);
   }
+  // Monitors measure from the state this run starts from (a restart starts them afresh).
+  auto monitors = make_monitors(scene, sim);
+  for (auto& m : monitors) m->start(sim);
 
   OutputFolder out(options.out_dir, sim);
   const std::string plan_text = describe(sim.plan);
@@ -352,14 +421,22 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
                            .add("outflow_mass", l.outflow_mass)
                            .add("outflow_energy", l.outflow_energy)
                            .add("energy_floor_added", l.energy_floor_added)
-                           .add("energy_floor_count", l.energy_floor_count))
+                           .add("energy_floor_count", l.energy_floor_count)
+                           .add("body_force_work", l.body_force_work)
+                           .add("body_force_impulse_x", l.body_force_impulse_x)
+                           .add("body_force_impulse_y", l.body_force_impulse_y)
+                           .add("friction_work", l.friction_work))
         .add("materials", per_material)
         .add("step_plan", [&] {
           std::vector<std::string> names;
           for (const auto& s : sim.plan) names.push_back(s.name);
           return names;
         }())
-        .add("metrics", io::JsonObject());
+        .add("metrics", [&] {
+          io::JsonObject metrics;
+          for (const auto& m : monitors) metrics.add(m->name(), m->metrics());
+          return metrics;
+        }());
     io::write_text_atomically(out.dir() / "summary.json", j.str() + "\n");
   };
 
@@ -404,6 +481,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     choose_time_step(sim);
     first_dt = sim.dt_stable;
     const double tiny = 1e-12 * end_time;
+    long last_row_step = sim.step;
     while (sim.time < end_time - tiny) {
       if (sim.step - first_step >= max_steps) {
         message = "stopped at max_steps";
@@ -430,7 +508,17 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
         const auto sums = conserved_sums(sim.particles, static_cast<int>(sim.materials.size()));
         bal = balance(sums.back(), sim.ledger, base);
         out.history_row(sums, bal);
+        last_row_step = sim.step;
       }
+      bool monitor_stop = false;
+      for (auto& m : monitors) {
+        std::string why;
+        if (m->after_step(sim, why) && !monitor_stop) {
+          monitor_stop = true;
+          message = "stopped by " + why;
+        }
+      }
+      if (monitor_stop) break;
       if (at_output && !at_end) {
         out.snapshot(snapshot_name(), base);
         ++next_output;
@@ -445,7 +533,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
         std::cerr << line;
       }
     }
-    if (sim.time < end_time - tiny) {  // stopped early (max_steps): the loop wrote no last row
+    if (sim.time < end_time - tiny && last_row_step != sim.step) {  // stopped early: no last row yet
       const auto sums = conserved_sums(sim.particles, static_cast<int>(sim.materials.size()));
       bal = balance(sums.back(), sim.ledger, base);
       out.history_row(sums, bal);
@@ -465,6 +553,10 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     }
   }
   const double wall = elapsed();
+  for (auto& m : monitors) {
+    m->finish(sim);
+    m->write_files(out.dir());
+  }
   write_summary(status, message, wall, sim.step - first_step, bal);
   if (!options.quiet)
     std::cerr << "inchm: " << status << " (" << message << "), " << sim.step - first_step << " steps in "

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "stages/stages.hpp"
+#include "stages/strength.hpp"
 
 namespace inchm {
 
@@ -32,7 +33,15 @@ Simulation::Simulation(const scene::Scene& scene)
     const auto& eos_block = scene.eos_blocks[k];
     auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_block.text("type"); });
     materials.push_back({scene.material_names[k], it->second.make(eos_block), {}});
+    if (const auto& sb = scene.strength_blocks[k]) {
+      const auto& sreg = strength_registry();
+      auto st = std::find_if(sreg.begin(), sreg.end(), [&](const auto& e) { return e.first == sb->text("type"); });
+      materials.back().strength = st->second.make(*sb, *materials.back().eos);
+      particles.has_strength = true;  // the deviator fields are allocated from here on
+    }
   }
+  body_force.model = make_body_force(scene);
+  particles.has_labels = body_force && body_force.model->needs_labels();
   plan = build_step_plan(*this);
 }
 
@@ -46,6 +55,7 @@ void Simulation::evaluate_eos() {
   auto& ps = particles;
   for (const auto& m : materials)
     m.eos->evaluate({&m.particles, ps.density.data(), ps.energy.data(), ps.pressure.data(), ps.sound_speed.data()});
+  if (ps.has_strength) evaluate_strength(*this);
 }
 
 void seed_particles(Simulation& sim) {
@@ -114,6 +124,10 @@ void seed_particles(Simulation& sim) {
   }
   if (ps.size() == 0) throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
   for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
+  if (ps.has_labels) {  // the Lagrangian label is where the particle starts
+    ps.label_x = ps.x;
+    ps.label_y = ps.y;
+  }
 
   // Internal energy from what each body gave.
   std::vector<double> body_mass(scene.bodies.size(), 0.0);
@@ -123,7 +137,13 @@ void seed_particles(Simulation& sim) {
     const auto& eos = *sim.materials[body.material_index].eos;
     switch (body.energy_given) {
       case scene::BodySetting::EnergyGiven::None: ps.energy[p] = 0.0; break;
-      case scene::BodySetting::EnergyGiven::Pressure: ps.energy[p] = eos.energy_from_pressure(body.density, body.energy_value); break;
+      case scene::BodySetting::EnergyGiven::Pressure:
+        try {
+          ps.energy[p] = eos.energy_from_pressure(body.density, body.energy_value);
+        } catch (const std::domain_error& e) {  // e.g. a Mie-Grueneisen state with no solution
+          scene.body_blocks[body_of[p]].fail("pressure", e.what());
+        }
+        break;
       case scene::BodySetting::EnergyGiven::Specific: ps.energy[p] = body.energy_value; break;
       case scene::BodySetting::EnergyGiven::Total: ps.energy[p] = body.energy_value / body_mass[body_of[p]]; break;
     }

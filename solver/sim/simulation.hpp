@@ -16,6 +16,8 @@
 #include "shape/shape_functions.hpp"
 #include "sim/ledger.hpp"
 #include "sim/step_plan.hpp"
+#include "strength/strength.hpp"
+#include "sources/body_force.hpp"
 
 namespace inchm {
 
@@ -23,6 +25,7 @@ struct Material {
   std::string name;
   std::unique_ptr<Eos> eos;
   std::vector<std::int32_t> particles;  ///< indices of this material's particles (for batched calls)
+  std::unique_ptr<StrengthModel> strength;  ///< [materials.strength]; null: no strength (a fluid)
 };
 
 /// Scheme settings resolved from the scene.
@@ -53,6 +56,7 @@ class Simulation {
   std::array<scene::BoundarySetting, 4> boundaries{};
   StepPlan plan;
   Ledger ledger;
+  BodyForceState body_force;  ///< the scene's body force (none: no model, no stage)
 
   double time = 0;
   long step = 0;
@@ -60,7 +64,8 @@ class Simulation {
   double dt_stable = 0;        ///< the stability limit found by choose_time_step
   std::array<double, 4> piston_offset{};  ///< how far each piston face has moved in [cm]
 
-  /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c).
+  /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c), then
+  /// each strength model (Y, G at that state; solids only).
   void evaluate_eos();
   /// Rebuild per-material particle lists (after seeding, restarts and removals).
   void index_materials();

@@ -15,9 +15,9 @@ void node_forces(Simulation& sim) {
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double vs = ps.volume[p] * ps.stress_half[p];
                         const double hoop = sim.geometry.hoop(ps.y[p]);
-                        for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+                        for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
                           out[0][i] += vs * dx;
-                          out[1][i] += vs * (dy + hoop * s);
+                          out[1][i] += vs * (dy + hoop * sa);
                         });
                       });
 }
@@ -33,6 +33,7 @@ struct Constraint {
   bool low = true;          ///< side at the low end of its axis
   double face = 0;          ///< constrained nodes: coordinate <= face (low) or >= face (high) [cm]
   double normal_velocity = 0;
+  double friction = 0;      ///< Coulomb coefficient of a wall side (0 = free slip)
   /// Whether a node at `pos` lies on or behind the face (and so takes the prescribed velocity).
   bool holds(const double pos[2]) const {
     return active && (low ? pos[axis] <= face : pos[axis] >= face);
@@ -58,6 +59,7 @@ std::array<Constraint, 4> constraints(const Simulation& sim) {
     } else {
       k.face = edge;
     }
+    k.friction = b.kind == scene::BoundaryKind::Wall ? b.friction : 0.0;
     k.face += k.low ? tol : -tol;
   }
   return c;
@@ -86,8 +88,10 @@ void advance_nodes(Simulation& sim) {
   const double dt = sim.dt;
   const auto cons = constraints(sim);
   const std::size_t nodes = g.node_count();
+  bool friction = false;
+  for (const auto& c : cons) friction = friction || c.friction > 0.0;
   // Boundary impulse: (m_i dv_i - dt f_i) is the reaction impulse of the constraint.
-  const auto sums = parallel_sums<4>(nodes, [&](std::size_t i, std::array<double, 4>& acc) {
+  const auto sums = parallel_sums<5>(nodes, [&](std::size_t i, std::array<double, 5>& acc) {
     const double m = g.mass[i];
     if (!(m > 0.0)) {
       g.half_x[i] = g.half_y[i] = g.delta_x[i] = g.delta_y[i] = 0.0;
@@ -98,6 +102,7 @@ void advance_nodes(Simulation& sim) {
     double half[2] = {v[0] + 0.5 * dv[0], v[1] + 0.5 * dv[1]};
     const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
     bool constrained = false;
+    bool held[2] = {false, false};
     for (const auto& c : cons) {
       if (!c.holds(pos)) continue;
       // The node moves with the wall: its half-step normal velocity is the wall's and its
@@ -106,6 +111,30 @@ void advance_nodes(Simulation& sim) {
       half[c.axis] = c.normal_velocity;
       dv[c.axis] = 0.0;
       constrained = true;
+      held[c.axis] = true;
+    }
+    if (friction && constrained) {
+      // Coulomb friction of a wall: the tangential impulse J_t opposes the slip and is at most
+      // mu J_n, J_n = (m dv - dt f) . n_in the wall's push (none when the material pulls away).
+      // It stops the slip at n+1 if that needs less (stick). The tangential half-step velocity
+      // follows the changed increment, so the particles see it; what friction takes out,
+      // J_t . v_t^{n+1/2}, is the tangential part of the node's boundary-work term below (a
+      // kinetic-energy loss to the wall, except in a step where the unopposed update would
+      // already reverse the slip) and is also reported on its own as friction_work.
+      for (const auto& c : cons) {
+        if (!(c.friction > 0.0) || !c.holds(pos)) continue;
+        const int t = 1 - c.axis;
+        if (held[t]) continue;  // a corner: the tangent is another side's normal
+        const double f[2] = {g.force_x[i], g.force_y[i]};
+        const double jn = (c.low ? 1.0 : -1.0) * (m * dv[c.axis] - dt * f[c.axis]);
+        if (!(jn > 0.0)) continue;
+        const double slip = v[t] + dv[t];  // tangential velocity at n+1 without friction
+        const double limit = c.friction * jn;
+        if (std::abs(m * slip) <= limit) dv[t] = -v[t];  // stick: at rest on the wall at n+1
+        else dv[t] += (slip > 0.0 ? -limit : limit) / m;  // slide: the full mu J_n against the slip
+        half[t] = v[t] + 0.5 * dv[t];
+        acc[4] += (m * dv[t] - dt * f[t]) * half[t];
+      }
     }
     g.half_x[i] = half[0];
     g.half_y[i] = half[1];
@@ -128,6 +157,7 @@ void advance_nodes(Simulation& sim) {
   sim.ledger.boundary_impulse_x += sums[1];
   sim.ledger.boundary_impulse_y += sums[2];
   sim.ledger.boundary_impulse_magnitude += sums[3];
+  sim.ledger.friction_work += sums[4];
   for (int s = 0; s < 4; ++s)
     if (sim.boundaries[s].kind == scene::BoundaryKind::Piston) sim.piston_offset[s] += dt * sim.boundaries[s].velocity;
 }

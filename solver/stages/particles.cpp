@@ -10,6 +10,7 @@
 #include "stages/parallel.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
+#include "stages/strength.hpp"
 
 namespace inchm {
 
@@ -26,7 +27,9 @@ void update_particles(Simulation& sim) {
   // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
   const auto sums = parallel_sums<5>(n, [&](std::size_t p, std::array<double, 5>& acc) {
     double vhx = 0, vhy = 0, div = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0;
-    for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+    double vhy_area = 0;
+    for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy, double sa) {
+      vhy_area += sa * g.half_y[i];
       vhx += s * g.half_x[i];
       vhy += s * g.half_y[i];
       lxx += g.half_x[i] * dx;
@@ -37,7 +40,7 @@ void update_particles(Simulation& sim) {
       vnx += s * g.velocity_x[i];
       vny += s * g.velocity_y[i];
     });
-    const double hoop_rate = sim.geometry.hoop(ps.y[p]) * vhy;
+    const double hoop_rate = sim.geometry.hoop(ps.y[p]) * vhy_area;
     div = lxx + lyy + hoop_rate;
     const double m = ps.mass[p];
 
@@ -155,6 +158,8 @@ void choose_time_step(Simulation& sim) {
     fastest = std::max(fastest, c + speed + viscous);
     fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
   }
+  // Solids: the longitudinal elastic wave outruns the bulk sound speed (stages/strength.cpp).
+  if (ps.has_strength) fastest = std::max(fastest, strength_signal_speed(sim));
   double dt = fastest > 0.0 ? std::min(s.cfl * h / fastest, s.max_dt) : s.max_dt;
   // The volume update V (1 + dt div) must stay well away from zero: near an axis or a centre
   // of convergence the divergence (hoop term ~ w / y) can outrun the sound-speed limit.

@@ -6,6 +6,7 @@
 #include "sim/simulation.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
+#include "stages/strength.hpp"
 
 namespace inchm {
 namespace {
@@ -14,9 +15,9 @@ namespace {
 inline double divergence_at(const Simulation& sim, std::size_t p, const std::vector<double>& vx,
                             const std::vector<double>& vy) {
   double div = 0.0, vy_p = 0.0;
-  for_each_node(sim.grid, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+  for_each_node_hoop(sim.grid, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
     div += vx[i] * dx + vy[i] * dy;
-    vy_p += s * vy[i];
+    vy_p += sa * vy[i];
   });
   return div + sim.geometry.hoop(sim.particles.y[p]) * vy_p;
 }
@@ -57,6 +58,8 @@ void predict_half_step(Simulation& sim) {
     ps.rho_work[p] = rho / (1.0 + half_dt * div);
     ps.energy_work[p] = ps.energy[p] - half_dt * ps.stress_half[p] * div / rho;
   }
+  // Solids: S at n+1/2 and its half-step work in E* (stages/strength.cpp).
+  if (ps.has_strength) predict_deviator(sim);
   for (const auto& m : sim.materials)
     m.eos->evaluate({&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_work.data()});
 #pragma omp parallel for schedule(static)

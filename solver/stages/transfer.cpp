@@ -18,19 +18,29 @@ void locate_particles(Simulation& sim) {
   const std::size_t n = ps.size();
   sc.resize(n);
   const ShapeKind kind = sim.settings.shape;
+  // Solids: free surfaces carry stress, so the node weights at domain edges must not cancel
+  // (shape_functions.hpp); gas scenes keep the original arithmetic.
+  const bool exact_edges = ps.has_strength;
   long outside = -1;
 #pragma omp parallel for schedule(static) reduction(max : outside)
   for (std::size_t p = 0; p < n; ++p) {
     std::array<double, kMaxNodes1d> w, dw;
     int first = 0;
     const std::size_t o = p * kMaxNodes1d;
-    int count = shape_weights_1d(kind, ps.x[p], ps.half_x[p], g.x_min(), g.h(), first, w, dw);
+    int count = shape_weights_1d(kind, ps.x[p], ps.half_x[p], g.x_min(), g.h(), first, w, dw, exact_edges);
     sc.first_i[p] = first;
     sc.count_i[p] = static_cast<std::uint8_t>(count);
     // The stencil fast path reads 3 nodes even when count is 2.
     const bool bad_x = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_x() + Grid::kGhost;
     for (int k = 0; k < kMaxNodes1d; ++k) sc.wx[o + k] = w[k], sc.dwx[o + k] = dw[k];
-    count = shape_weights_1d(kind, ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw);
+    std::array<double, kMaxNodes1d> wa;
+    if (sim.geometry.axisymmetric() && kind == ShapeKind::Gimp) {  // volume-averaged radial weights
+      count = radial_weights_1d(ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw, wa);
+    } else {
+      count = shape_weights_1d(kind, ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw, exact_edges);
+      wa = w;
+    }
+    for (int k = 0; k < kMaxNodes1d; ++k) sc.wy_area[o + k] = wa[k];
     sc.first_j[p] = first;
     sc.count_j[p] = static_cast<std::uint8_t>(count);
     const bool bad_y = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_y() + Grid::kGhost;

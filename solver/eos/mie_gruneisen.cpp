@@ -1,0 +1,138 @@
+#include "eos/mie_gruneisen.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace inchm {
+namespace {
+
+/// Batched loop shared by both forms: virtual dispatch once per material, the state inline.
+template <class Model>
+void evaluate_batch(const Model& model, const EosBatch& b) {
+  const auto& idx = *b.particles;
+  const std::size_t n = idx.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto p = static_cast<std::size_t>(idx[k]);
+    double pressure = 0, c2 = 0;
+    model.state(b.density[p], b.energy[p], pressure, c2);
+    b.pressure[p] = pressure;
+    b.sound_speed[p] = std::sqrt(std::max(0.0, c2));
+  }
+}
+
+void require_positive(const scene::Block& block, const char* key) {
+  if (!(block.real(key) > 0.0)) block.fail(key, "must be positive");
+}
+
+}  // namespace
+
+// ----- the paper's form --------------------------------------------------------------------
+
+const scene::BlockSpec& MieGruneisen::spec() {
+  using scene::KeyKind;
+  static const scene::BlockSpec s{
+      "materials.eos (type = \"mie_gruneisen\")",
+      "Mie-Grueneisen in the paper's form: P = rho0 c0^2 / n ((rho/rho0)^n - 1) + Gamma rho E; "
+      "c^2 = c0^2 (rho/rho0)^(n-1) + Gamma E + Gamma P / rho. Reference bulk modulus K = rho0 c0^2.",
+      {{"type", KeyKind::Choice, "\"mie_gruneisen\"", units::dimensionless(), "EOS model name", {"mie_gruneisen"}},
+       {"rho0", KeyKind::Quantity, "", units::density(), "reference density (e.g. \"7.85 g/cm3\")", {}},
+       {"c0", KeyKind::Quantity, "", units::velocity(), "bulk sound speed at rho0, E = 0 (e.g. \"4.67 km/s\")", {}},
+       {"n", KeyKind::Quantity, "", units::dimensionless(), "exponent of the cold curve (> 0)", {}},
+       {"gruneisen", KeyKind::Quantity, "", units::dimensionless(), "Grueneisen coefficient Gamma (>= 0)", {}}}};
+  return s;
+}
+
+std::unique_ptr<Eos> MieGruneisen::make(const scene::Block& block) {
+  for (const char* key : {"rho0", "c0", "n"}) require_positive(block, key);
+  if (block.real("gruneisen") < 0.0) block.fail("gruneisen", "must be >= 0");
+  return std::make_unique<MieGruneisen>(block.real("rho0"), block.real("c0"), block.real("n"), block.real("gruneisen"));
+}
+
+void MieGruneisen::state(double rho, double e, double& p, double& c2) const {
+  const double eta = rho / rho0_;
+  const double eta_n1 = std::pow(eta, n_ - 1.0);  // (rho/rho0)^(n-1)
+  p = rho0_ * c0_ * c0_ / n_ * (eta_n1 * eta - 1.0) + gamma_ * rho * e;
+  // dP/drho|_E = c0^2 eta^(n-1) + Gamma E;  dP/dE|_rho = Gamma rho.
+  c2 = c0_ * c0_ * eta_n1 + gamma_ * e + gamma_ * p / rho;
+}
+
+void MieGruneisen::evaluate(const EosBatch& b) const { evaluate_batch(*this, b); }
+
+double MieGruneisen::energy_from_pressure(double rho, double p) const {
+  const double cold = rho0_ * c0_ * c0_ / n_ * (std::pow(rho / rho0_, n_) - 1.0);
+  if (gamma_ == 0.0) {
+    if (p == cold) return 0.0;
+    throw std::domain_error("mie_gruneisen with gruneisen = 0: the pressure does not depend on E, and the given "
+                            "pressure differs from the cold curve at this density");
+  }
+  return (p - cold) / (gamma_ * rho);
+}
+
+// ----- the Us-up form -----------------------------------------------------------------------
+
+const scene::BlockSpec& MieGruneisenUsUp::spec() {
+  using scene::KeyKind;
+  static const scene::BlockSpec s{
+      "materials.eos (type = \"mie_gruneisen_us_up\")",
+      "Mie-Grueneisen on the shock Hugoniot Us = c0 + s up: with x = 1 - rho0/rho, P = P_r + Gamma0 rho0 (E - E_r); "
+      "compression: P_r = rho0 c0^2 x / (1 - s x)^2, E_r = P_r x / (2 rho0); expansion (x < 0): the same with s = 0 "
+      "(P_r = rho0 c0^2 x, E_r = c0^2 x^2 / 2, continuous slope at rho0). No state beyond rho/rho0 = s/(s-1).",
+      {{"type", KeyKind::Choice, "\"mie_gruneisen_us_up\"", units::dimensionless(), "EOS model name",
+        {"mie_gruneisen_us_up"}},
+       {"rho0", KeyKind::Quantity, "", units::density(), "reference density", {}},
+       {"c0", KeyKind::Quantity, "", units::velocity(), "Us-up intercept (bulk sound speed at rho0)", {}},
+       {"s", KeyKind::Quantity, "", units::dimensionless(), "Us-up slope (>= 0)", {}},
+       {"gruneisen0", KeyKind::Quantity, "", units::dimensionless(),
+        "Grueneisen coefficient at rho0 (Gamma rho = Gamma0 rho0); >= 0", {}}}};
+  return s;
+}
+
+std::unique_ptr<Eos> MieGruneisenUsUp::make(const scene::Block& block) {
+  for (const char* key : {"rho0", "c0"}) require_positive(block, key);
+  if (block.real("s") < 0.0) block.fail("s", "must be >= 0");
+  if (block.real("gruneisen0") < 0.0) block.fail("gruneisen0", "must be >= 0");
+  return std::make_unique<MieGruneisenUsUp>(block.real("rho0"), block.real("c0"), block.real("s"),
+                                            block.real("gruneisen0"));
+}
+
+void MieGruneisenUsUp::reference(double x, double& pr, double& er, double& dpr, double& der) const {
+  const double k0 = rho0_ * c0_ * c0_;
+  const double s = x >= 0.0 ? s_ : 0.0;  // expansion branch: linear reference
+  const double d = 1.0 - s * x;
+  if (!(d > 0.0)) {  // beyond the Hugoniot's compression limit
+    pr = er = dpr = der = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  pr = k0 * x / (d * d);
+  dpr = k0 * (1.0 + s * x) / (d * d * d);
+  er = pr * x / (2.0 * rho0_);
+  der = (dpr * x + pr) / (2.0 * rho0_);
+}
+
+void MieGruneisenUsUp::state(double rho, double e, double& p, double& c2) const {
+  const double x = 1.0 - rho0_ / rho;
+  double pr, er, dpr, der;
+  reference(x, pr, er, dpr, der);
+  const double g = gamma0_ * rho0_;  // Gamma rho, constant
+  p = pr + g * (e - er);
+  // dx/drho = rho0 / rho^2; dP/dE|_rho = Gamma0 rho0.
+  c2 = (dpr - g * der) * rho0_ / (rho * rho) + g * p / (rho * rho);
+}
+
+void MieGruneisenUsUp::evaluate(const EosBatch& b) const { evaluate_batch(*this, b); }
+
+double MieGruneisenUsUp::energy_from_pressure(double rho, double p) const {
+  double pr, er, dpr, der;
+  reference(1.0 - rho0_ / rho, pr, er, dpr, der);
+  if (!std::isfinite(pr)) throw std::domain_error("mie_gruneisen_us_up: density beyond the Hugoniot's limit s/(s-1) rho0");
+  if (gamma0_ == 0.0) {
+    if (p == pr) return er;
+    throw std::domain_error("mie_gruneisen_us_up with gruneisen0 = 0: the pressure does not depend on E, and the "
+                            "given pressure differs from the reference curve at this density");
+  }
+  return er + (p - pr) / (gamma0_ * rho0_);
+}
+
+}  // namespace inchm

@@ -1,0 +1,43 @@
+#pragma once
+/// @file monitor.hpp
+/// @brief Monitors: measurements a scene asks for during a run ([[monitors]] tables), reported
+/// in summary.json `metrics` and in files of their own; a monitor may also end the run when
+/// its criterion is met (e.g. an impacting rod has come to rest).
+///
+/// Monitors only read the simulation; they never change the physics of a step.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/json.hpp"
+
+namespace inchm {
+
+class Simulation;
+namespace scene {
+struct Scene;
+class Block;
+}  // namespace scene
+
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  /// The state the run starts from (after seeding or reading a restart).
+  virtual void start(const Simulation& sim) = 0;
+  /// After every step. Returns true when the monitor asks to end the run; `why` says why.
+  virtual bool after_step(const Simulation& sim, std::string& why) = 0;
+  /// The run has ended (whatever the reason): take the final measurements.
+  virtual void finish(const Simulation& sim) = 0;
+  /// Its numbers, under metrics.<name> in summary.json.
+  virtual io::JsonObject metrics() const = 0;
+  /// Its data files (e.g. a profile), written into the output folder at the end.
+  virtual void write_files(const std::filesystem::path& out_dir) const = 0;
+  virtual const std::string& name() const = 0;
+};
+
+/// The monitors of a scene's [[monitors]] tables, in order.
+std::vector<std::unique_ptr<Monitor>> make_monitors(const scene::Scene& scene, const Simulation& sim);
+
+}  // namespace inchm
