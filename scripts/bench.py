@@ -1,6 +1,6 @@
-"""Benchmark inchm: gas particle-steps per second and memory per particle.
+"""Benchmark inchm: gas and solid particle-steps per second and memory per particle.
 
-    scripts/bench [--quick] [--out DIR] [--keep] [--repeat N] [--report DIR]
+    scripts/bench [--quick] [--cases NAME...] [--out DIR] [--keep] [--repeat N] [--report DIR]
 
 What is measured
 ----------------
@@ -23,7 +23,17 @@ Cases (a "small" and a "large" size of each scene, each with 1 and 2 threads):
   cell 0.01) to t = 0.6, and 240 x 240 cells (cell 0.005) to t = 0.3 instead of 0.6 for the same
   reason.
 
-Both use 2 x 2 particles per cell (the default). Each case is repeated ``--repeat`` times (3) and
+* Taylor bar (solid: Mie-Grueneisen + ideal elastoplastic strength, axisymmetric),
+  ``validation/taylor_bar/taylor_steel.toml`` at its own, the paper's, resolution: cell 0.02 cm,
+  510 x 150 cells, 97 500 particles (2 x 2 per cell), steel at 0.120 km/s, a fixed
+  ``run.max_steps`` = 600 steps from the impact (the first 6 us: the plastic zone at the wall
+  is forming, the rest of the bar still elastic). One size only (no memory-per-particle pair).
+  Includes the rod_impact monitor (one pass over the particles per step, as in the
+  validation runs). Compared with the peer MPM code Karamelo on an axisymmetric copper Taylor
+  bar, one core, this kind of machine: 1.9-2.7 M particle-steps/s with linear shape functions,
+  0.5 M with cubic B-splines (ours are GIMP, i.e. wider than linear hats).
+
+All use 2 x 2 particles per cell (the default). Each case is repeated ``--repeat`` times (3) and
 the median, minimum and maximum rate are reported; the repetitions are interleaved (all cases once,
 then all again) so that a burst of load from other processes spreads over the cases instead of
 landing on one. The load average is recorded before and after the benchmark and before each run:
@@ -41,13 +51,15 @@ includes each particle's share of the grid (the grid grows with the particles at
 per cell).
 
 Reference lines: the issue's target is >= 10 million gas particle-steps/s per core (the rate
-divided by the thread count is compared with it). The peer line is Karamelo (MPM) at 2-3 million
-particle-steps/s on one core for an elastoplastic bar: different work (a solid with a strength
-model, a different scheme, another machine), quoted for scale only.
+divided by the thread count is compared with it; it does not apply to the solid). The Taylor
+case is compared with Karamelo's 1.9-2.7 M particle-steps/s on one core (linear shape
+functions; 0.5 M with cubic B-splines) on the same kind of problem (an axisymmetric Taylor bar
+with a strength model), reported as the ratio to 2.7 M (its best) and to 1.9 M.
 
 Output: ``reports/bench/bench.json`` (machine, revision, every run, the aggregated results) and
 ``reports/bench/bench.md`` (Markdown tables, also printed). ``--quick`` runs the small sizes once
-(no memory per particle then: it needs both sizes). Run folders go to a temporary directory (or
+(no memory per particle then: it needs both sizes; the Taylor case is not "small" and is left
+out). ``--cases taylor`` (scene names: sod, noh, taylor) runs only those. Run folders go to a temporary directory (or
 ``--out DIR``) and each is removed once its summary is read, unless ``--keep``. The benchmark runs
 a private copy of build/bin/inchm (its sha256 and file date are recorded), so a rebuild by someone
 else during the benchmark does not mix two binaries. The revision the binary reports is the commit
@@ -69,10 +81,14 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-INCHM = os.path.join(ROOT, "build", "bin", "inchm")
+# $INCHM_BIN (e.g. a private build folder's binary), else build/bin/inchm.
+INCHM = os.environ.get("INCHM_BIN") or os.path.join(ROOT, "build", "bin", "inchm")
 
 TARGET_PER_CORE = 10e6  # the issue's target: gas particle-steps/s per core
 PEER = "Karamelo (MPM): 2-3 M particle-steps/s on one core, elastoplastic bar (different work)"
+# Karamelo on an axisymmetric copper Taylor bar, one core, this kind of machine (issue 4).
+KARAMELO_LINEAR = (1.9e6, 2.7e6)
+KARAMELO_BSPLINE = 0.5e6
 THREADS = (1, 2)
 
 
@@ -98,11 +114,19 @@ def noh_case(size, cells, end_time=None):
                 scene="verification/noh/noh_cylindrical.toml", end_time=end_time or 0.6, sets=sets)
 
 
+def taylor_case(steps=600):
+    """Steel Taylor bar at the scene's own (the paper's) grid, `steps` steps from the impact."""
+    return dict(scene_name="taylor", size="full", label="Taylor steel 0.02", cells="510 x 150",
+                scene="validation/taylor_bar/taylor_steel.toml", end_time=None, max_steps=steps,
+                sets=['bodies.0.velocity=["-0.12 km/s", "0 km/s"]', f"run.max_steps={steps}"])
+
+
 CASES = [
     sod_case("small", 512),
     sod_case("large", 2048, end_time=0.125),
     noh_case("small", 120),
     noh_case("large", 240, end_time=0.3),
+    taylor_case(),
 ]
 
 
@@ -199,6 +223,7 @@ def aggregate(case, threads, runs):
     return {
         "case": case["label"], "scene_name": case["scene_name"], "size": case["size"],
         "scene": case["scene"], "cells": case["cells"], "end_time": case["end_time"],
+        "max_steps": case.get("max_steps"),
         "sets": ["output.times=[]"] + case["sets"], "threads": threads, "repetitions": len(runs),
         "steps": steps[0] if len(steps) == 1 else steps,
         "particles": particles[0] if len(particles) == 1 else particles,
@@ -264,10 +289,13 @@ def markdown(report):
     for r in res:
         rate, lo, hi = (r[f"particle_steps_per_second_{k}"] / 1e6 for k in ("median", "min", "max"))
         speedup = r["particle_steps_per_second_median"] / speed1[r["case"]] if r["case"] in speed1 else None
+        span = f"{r['max_steps']} steps" if r.get("max_steps") else f"{r['end_time']:g}"
+        # The 10 M/core target is the gas target; the solid is compared with Karamelo below.
+        target = "n/a (solid)" if r["scene_name"] == "taylor" else f"{100 * r['fraction_of_target_per_core']:.0f} %"
         lines.append(
-            f"| {r['case']} | {r['cells']} | {r['end_time']:g} | {r['particles']} | {r['steps']} | {r['threads']} "
+            f"| {r['case']} | {r['cells']} | {span} | {r['particles']} | {r['steps']} | {r['threads']} "
             f"| {r['wall_seconds_median']:.2f} | {rate:.2f} [{lo:.2f}-{hi:.2f}] "
-            f"| {r['particle_steps_per_second_per_core'] / 1e6:.2f} | {100 * r['fraction_of_target_per_core']:.0f} % "
+            f"| {r['particle_steps_per_second_per_core'] / 1e6:.2f} | {target} "
             f"| {'' if speedup is None else f'{speedup:.2f}x'} | {r['cpu_seconds_median']:.2f} "
             f"| {fmt(r['other_cpus_busy_median'])} |")
     lines += ["", "Memory per particle = (peak RSS large - peak RSS small) / (particles large - particles small):", ""]
@@ -280,15 +308,27 @@ def markdown(report):
                          f"| {mm['peak_memory_bytes_large'] / 2**20:.1f} MiB | {mm['bytes_per_particle']:.0f} |")
     else:
         lines.append("n/a (needs both sizes; --quick runs the small ones only)")
-    best = max(r["particle_steps_per_second_per_core"] for r in res)
+    gas = [r["particle_steps_per_second_per_core"] for r in res if r["scene_name"] != "taylor"]
+    best = max(gas) if gas else None
+    lines += [""]
+    if best is not None:
+        lines.append(f"Target (issue): >= 10 M gas particle-steps/s per core; best per-core median here: "
+                     f"{best / 1e6:.2f} M/s ({100 * best / TARGET_PER_CORE:.0f} % of it).")
+    for r in res:
+        if r["scene_name"] != "taylor" or r["threads"] != 1:
+            continue  # the peer's figures are for one core
+        rate = r["particle_steps_per_second_median"]
+        lines.append(
+            f"Taylor bar (solid), 1 thread: {rate / 1e6:.2f} M particle-steps/s = "
+            f"{rate / KARAMELO_LINEAR[1]:.2f}-{rate / KARAMELO_LINEAR[0]:.2f}x Karamelo's "
+            f"{KARAMELO_LINEAR[0] / 1e6:.1f}-{KARAMELO_LINEAR[1] / 1e6:.1f} M/s on one core (linear shape "
+            f"functions), {rate / KARAMELO_BSPLINE:.1f}x its {KARAMELO_BSPLINE / 1e6:.1f} M/s (cubic B-splines).")
     lines += [
-        "",
-        f"Target (issue): >= 10 M gas particle-steps/s per core; best per-core median here: "
-        f"{best / 1e6:.2f} M/s ({100 * best / TARGET_PER_CORE:.0f} % of it).",
         f"Peer line: {PEER}; quoted for scale, not a like-for-like comparison.",
         "",
         "Cases: Sod 2048x4 runs to t = 0.125 and Noh 240x240 to t = 0.3 (half their scenes' end times) "
-        "to keep one-thread runs near 20 s; `output.times` is emptied for all runs.",
+        "to keep one-thread runs near 20 s; the Taylor bar (steel 0.120 km/s, cell 0.02 cm, 4 particles "
+        "per cell) runs a fixed number of steps from the impact; `output.times` is emptied for all runs.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -296,6 +336,7 @@ def markdown(report):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1 repetition, small sizes only")
+    ap.add_argument("--cases", nargs="+", metavar="NAME", help="only these scenes (sod, noh, taylor)")
     ap.add_argument("--out", help="folder for the run folders (default: a temporary one, removed)")
     ap.add_argument("--keep", action="store_true", help="keep the run folders")
     ap.add_argument("--repeat", type=int, help="repetitions per case (default 3, --quick 1)")
@@ -306,6 +347,13 @@ def main():
         sys.exit(f"bench: {INCHM} not found; run scripts/setup")
     repeat = args.repeat or (1 if args.quick else 3)
     cases = [c for c in CASES if c["size"] == "small"] if args.quick else CASES
+    if args.cases:
+        unknown = set(args.cases) - {c["scene_name"] for c in CASES}
+        if unknown:
+            sys.exit(f"bench: unknown case(s) {sorted(unknown)}; known: sod, noh, taylor")
+        cases = [c for c in cases if c["scene_name"] in args.cases]
+        if not cases:
+            sys.exit("bench: no case left (--quick keeps the small sizes only)")
 
     tmp = None
     base = os.path.abspath(args.out) if args.out else (tmp := tempfile.mkdtemp(prefix="inchm_bench_"))

@@ -16,6 +16,14 @@
 ///   averaging_time > 0 the run goes on for that long after the criterion is met and the
 ///   reported final length is the time average over that window (elastic ringing makes the
 ///   instantaneous length oscillate).
+/// - average_over = "ringing_period": the window is one full period of the elastic ringing
+///   instead (and at least averaging_time). A rod held by the wall rings about its unloaded
+///   length with a period ~4 L / c_bar (60-95 us here); the criterion is met at arrest, the
+///   turning point of largest elastic compression, so a window shorter than a period averages
+///   the compressed phase only and reports the rod too short (measured on the steel Taylor
+///   bar: ~0.1 % of L with a 20 us window). The period is read off the momentum towards the
+///   wall, which crosses zero at arrest: the window ends once it has risen above 1 % of its
+///   initial value and fallen back to <= 0. A rod that left the wall keeps averaging_time.
 /// - peak plastic strain: the largest equivalent plastic strain of the rod's particles at the
 ///   end (it only grows, so the end value is the peak over the run) and where it sits; reported
 ///   as absent (-1) when the scene has no strength model (the field is then not allocated).
@@ -69,6 +77,7 @@ class RodImpact final : public Monitor {
     stop_ = b.text("stop") == "rest_or_rebound";
     rest_fraction_ = b.real("rest_fraction");
     averaging_time_ = b.real("averaging_time");
+    ringing_period_ = b.text("average_over") == "ringing_period";
     face_band_ = b.real("face_band") * scene.cell;
     cell_ = scene.cell;
     if (!(rest_fraction_ > 0 && rest_fraction_ < 1)) b.fail("rest_fraction", "must be in (0, 1)");
@@ -82,6 +91,7 @@ class RodImpact final : public Monitor {
     const RodState s = measure(sim);
     initial_length_ = s.length;
     initial_kinetic_ = s.kinetic;
+    initial_momentum_ = s.momentum_to_wall;
     last_ = s;
     last_time_ = sim.time;
     if (s.momentum_to_wall <= 0) arrest_time_ = sim.time;  // e.g. a restart after arrest
@@ -90,10 +100,12 @@ class RodImpact final : public Monitor {
   bool after_step(const Simulation& sim, std::string& why) override {
     const RodState s = measure(sim);
     const double t = sim.time, dt = t - last_time_;
+    const double previous_momentum = last_.momentum_to_wall;
     last_time_ = t;
     last_ = s;
     peak_face_radius_ = std::max(peak_face_radius_, s.face_radius);
-    if (arrest_time_ < 0 && s.momentum_to_wall <= 0) arrest_time_ = t;
+    const bool arrested_now = arrest_time_ < 0 && s.momentum_to_wall <= 0;
+    if (arrested_now) arrest_time_ = t;
     if (stop_time_ < 0 && arrest_time_ >= 0) {
       if (s.kinetic < rest_fraction_ * initial_kinetic_) {
         stop_time_ = t;
@@ -101,22 +113,38 @@ class RodImpact final : public Monitor {
       } else if (s.momentum_to_wall < 0 && s.gap >= 0.5 * cell_) {
         stop_time_ = t;
         stop_reason_ = "left the wall (moving away, gap of half a cell)";
+        left_wall_ = true;
+      }
+      if (stop_time_ == t) {
+        length_at_stop_ = s.length;
+        radius_at_stop_ = s.face_radius;
       }
     }
-    if (stop_time_ >= 0 && t > stop_time_) {  // averaging window after the criterion
+    // The averaging window opens at the criterion; for a ringing period it opens at a
+    // downward zero crossing of the momentum towards the wall (the arrest itself, or the next
+    // one if the criterion was met later), so that it spans exactly one period.
+    if (stop_time_ >= 0 && window_start_ < 0) {
+      const bool crossing = arrested_now || (previous_momentum > 0 && s.momentum_to_wall <= 0);
+      if (!ringing_period_ || left_wall_ || crossing) {
+        window_start_ = t;
+        window_min_ = window_max_ = s.length;
+      }
+    }
+    if (window_start_ >= 0 && t > window_start_) {
       window_time_ += dt;
       window_length_ += dt * s.length;
       window_radius_ += dt * s.face_radius;
       window_min_ = std::min(window_min_, s.length);
       window_max_ = std::max(window_max_, s.length);
-    }
-    if (stop_time_ >= 0 && t == stop_time_) {
-      length_at_stop_ = s.length;
-      radius_at_stop_ = s.face_radius;
-      window_min_ = window_max_ = s.length;
+      // One period: the momentum goes positive (beyond a 1 % hysteresis against jitter at
+      // the crossing) and back to <= 0.
+      if (s.momentum_to_wall > 0.01 * std::abs(initial_momentum_)) rebounded_ = true;
+      if (rebounded_ && s.momentum_to_wall <= 0) period_done_ = true;
     }
     rows_.push_back({t, s.length, s.face_radius, s.momentum_to_wall, s.kinetic});
-    if (stop_ && stop_time_ >= 0 && t >= stop_time_ + averaging_time_) {
+    const bool window_done = window_start_ >= 0 && t >= window_start_ + averaging_time_ &&
+                             (!ringing_period_ || left_wall_ || period_done_);
+    if (stop_ && window_done) {
       why = "monitor " + name_ + ": rod " + stop_reason_;
       return true;
     }
@@ -142,7 +170,10 @@ class RodImpact final : public Monitor {
         .add("final_max_radius_cm", last_.max_radius)
         .add("time_of_arrest_us", arrest_time_)
         .add("stop_time_us", stop_time_)
+        .add("averaging_start_us", window_start_)
         .add("averaging_time_us", window_time_)
+        .add("average_over", ringing_period_ ? std::string("ringing_period") : std::string("time"))
+        .add("ringing_period_complete", period_done_)
         .add("criterion_met", stopped)
         .add("stop_reason", stopped ? stop_reason_ : std::string("criterion not met before the end of the run"))
         .add("peak_plastic_strain", plastic_[0])
@@ -240,8 +271,9 @@ class RodImpact final : public Monitor {
   double towards_ = -1, wall_ = 0, cell_ = 1;
   bool stop_ = true;
   double rest_fraction_ = 0.01, averaging_time_ = 0, face_band_ = 0;
-  double initial_length_ = 0, initial_kinetic_ = 0;
-  double arrest_time_ = -1, stop_time_ = -1, last_time_ = 0;
+  double initial_length_ = 0, initial_kinetic_ = 0, initial_momentum_ = 0;
+  bool ringing_period_ = false, left_wall_ = false, rebounded_ = false, period_done_ = false;
+  double arrest_time_ = -1, stop_time_ = -1, window_start_ = -1, last_time_ = 0;
   double length_at_stop_ = 0, radius_at_stop_ = 0, peak_face_radius_ = 0;
   double window_time_ = 0, window_length_ = 0, window_radius_ = 0, window_min_ = 0, window_max_ = 0;
   std::string stop_reason_;

@@ -188,6 +188,10 @@ const BlockSpec& rod_impact() {
        q("rest_fraction", "0.01", units::dimensionless(), "kinetic-energy fraction below which the rod is at rest"),
        q("averaging_time", "0", units::time(),
          "after the stop criterion, run this long and report the time-averaged length (elastic ringing)"),
+       c("average_over", "\"time\"", {"time", "ringing_period"},
+         "time: average over averaging_time; ringing_period: over one full period of the rod's elastic ringing "
+         "against the wall (until its momentum towards the wall has turned positive and back), at least "
+         "averaging_time (a rod that left the wall: averaging_time)"),
        q("face_band", "2", units::dimensionless(),
          "particles whose domain reaches within this many cells of the wall form the impact face")}};
   return s;
