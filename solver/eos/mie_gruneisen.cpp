@@ -52,7 +52,11 @@ std::unique_ptr<Eos> MieGruneisen::make(const scene::Block& block) {
 
 void MieGruneisen::state(double rho, double e, double& p, double& c2) const {
   const double eta = rho / rho0_;
-  const double eta_n1 = std::pow(eta, n_ - 1.0);  // (rho/rho0)^(n-1)
+  double eta_n1 = 1.0;  // (rho/rho0)^(n-1)
+  if (integer_n1_ >= 0)
+    for (int k = 0; k < integer_n1_; ++k) eta_n1 *= eta;
+  else
+    eta_n1 = std::pow(eta, n_ - 1.0);
   p = rho0_ * c0_ * c0_ / n_ * (eta_n1 * eta - 1.0) + gamma_ * rho * e;
   // dP/drho|_E = c0^2 eta^(n-1) + Gamma E;  dP/dE|_rho = Gamma rho.
   c2 = c0_ * c0_ * eta_n1 + gamma_ * e + gamma_ * p / rho;

@@ -24,6 +24,7 @@
 /// not a state change, only the signal speed the time step sees. energy_from_pressure inverts
 /// P(rho, E) exactly (P is linear in E). The reference bulk modulus is K0 = rho0 c0^2.
 
+#include <cmath>
 #include "eos/eos.hpp"
 
 namespace inchm {
@@ -31,7 +32,9 @@ namespace inchm {
 /// The paper's Mie–Grüneisen form (rho0, c0, n, Gamma).
 class MieGruneisen final : public Eos {
  public:
-  MieGruneisen(double rho0, double c0, double n, double gamma) : rho0_(rho0), c0_(c0), n_(n), gamma_(gamma) {}
+  MieGruneisen(double rho0, double c0, double n, double gamma)
+      : rho0_(rho0), c0_(c0), n_(n), gamma_(gamma),
+        integer_n1_(n == std::floor(n) && n >= 1.0 && n <= 16.0 ? static_cast<int>(n) - 1 : -1) {}
   void evaluate(const EosBatch& batch) const override;
   double energy_from_pressure(double rho, double p) const override;
   std::string name() const override { return "mie_gruneisen"; }
@@ -46,6 +49,9 @@ class MieGruneisen final : public Eos {
 
  private:
   double rho0_, c0_, n_, gamma_;
+  /// n - 1 when n is a small whole number (the paper's 4 and 5): eta^(n-1) by multiplication,
+  /// ~10x cheaper than std::pow, which was ~8 % of a Taylor-bar step; -1 otherwise.
+  int integer_n1_;
 };
 
 /// The Us–up (Hugoniot-reference) Mie–Grüneisen form (rho0, c0, s, Gamma0).

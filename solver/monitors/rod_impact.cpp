@@ -25,8 +25,10 @@
 ///   wall, which crosses zero at arrest: the window ends once it has risen above 1 % of its
 ///   initial value and fallen back to <= 0. A rod that left the wall keeps averaging_time.
 /// - peak plastic strain: the largest equivalent plastic strain of the rod's particles at the
-///   end (it only grows, so the end value is the peak over the run) and where it sits; reported
-///   as absent (-1) when the scene has no strength model (the field is then not allocated).
+///   end (it only grows, so the end value is the peak over the run) and where it sits, and the
+///   same when the stop criterion was met (the end value also holds what the ringing adds,
+///   e.g. at the corner of the impact face on the axis); -1 when the scene has no strength
+///   model (the field is then not allocated).
 
 #include <algorithm>
 #include <array>
@@ -118,6 +120,7 @@ class RodImpact final : public Monitor {
       if (stop_time_ == t) {
         length_at_stop_ = s.length;
         radius_at_stop_ = s.face_radius;
+        plastic_at_stop_ = peak_plastic(sim);
       }
     }
     // The averaging window opens at the criterion; for a ringing period it opens at a
@@ -179,6 +182,7 @@ class RodImpact final : public Monitor {
         .add("peak_plastic_strain", plastic_[0])
         .add("peak_plastic_strain_height_cm", plastic_[1])
         .add("peak_plastic_strain_radius_cm", plastic_[2])
+        .add("peak_plastic_strain_at_stop", plastic_at_stop_[0])
         .add("final_kinetic_fraction", initial_kinetic_ > 0 ? last_.kinetic / initial_kinetic_ : 0.0)
         .add("profile_file", "rod_profile.csv")
         .add("history_file", "rod_history.csv");
@@ -280,7 +284,7 @@ class RodImpact final : public Monitor {
   RodState last_;
   std::vector<std::array<double, 5>> rows_;
   std::vector<std::pair<double, double>> profile_;
-  std::array<double, 3> plastic_{-1.0, 0.0, 0.0};
+  std::array<double, 3> plastic_{-1.0, 0.0, 0.0}, plastic_at_stop_{-1.0, 0.0, 0.0};
 };
 
 }  // namespace

@@ -42,7 +42,18 @@ template <class F>
 inline void for_each_node_hoop(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
   const std::size_t o = p * kMaxNodes1d;
   const int i0 = sc.first_i[p], j0 = sc.first_j[p];
-  const int ni = std::max<int>(3, sc.count_i[p]), nj = std::max<int>(3, sc.count_j[p]);
+  const int ni = sc.count_i[p], nj = sc.count_j[p];
+  if (ni <= 3 && nj <= 3) {  // fast path, as in for_each_node
+    for (int b = 0; b < 3; ++b) {
+      const double wy = sc.wy[o + b], dwy = sc.dwy[o + b], wa = sc.wy_area[o + b];
+      const std::size_t row = grid.index(i0, j0 + b);
+      for (int a = 0; a < 3; ++a) {
+        const double wx = sc.wx[o + a], dwx = sc.dwx[o + a];
+        f(row + a, wx * wy, dwx * wy, wx * dwy, wx * wa);
+      }
+    }
+    return;
+  }
   for (int b = 0; b < nj; ++b) {
     const double wy = sc.wy[o + b], dwy = sc.dwy[o + b], wa = sc.wy_area[o + b];
     const std::size_t row = grid.index(i0, j0 + b);

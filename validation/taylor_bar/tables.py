@@ -77,7 +77,7 @@ def tables(results: Path) -> str:
                 "|---|---:|---:|---:|---:|", *gci_rows, ""]
     sens = []
     for k in sorted(metrics):
-        m = re.match(r"sensitivity_cm_(\w+)_h([0-9.]+)_(plain|altgroove)$", k)
+        m = re.match(r"sensitivity_cm_(\w+)_h([0-9.]+)_(plain|altgroove|friction[0-9.]+)$", k)
         if m:
             base = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}")
             L = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}_{m.group(3)}")

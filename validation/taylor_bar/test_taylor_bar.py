@@ -60,8 +60,14 @@ SENSITIVITY_ROWS = {"quick": (("steel", 0.120), ("copper", 0.205)),
 # Alternative groove placement (stated in README): the default mirrored, i.e. the grooves
 # nearer the impact end, first groove's near edge 0.5 cm from the impact face, then a 0.5 cm
 # land: grooves over 0.5-1.0 cm and 1.5-2.0 cm from the wall (inside the plastic zone).
+# Wall friction (the spec's default and our scenes: free slip; the paper does not say): Coulomb
+# coefficients 0.1 and 0.3 on the rows that miss most, to show how much the wall condition can
+# move them. A sensitivity, never used to tune a row.
+FRICTION_ROWS = {"quick": (("steel", 0.310),), "full": (("steel", 0.310), ("copper", 0.250))}
 VARIANTS = {
     "": [],
+    "friction0.1": ["boundaries.x_min_friction=0.1"],
+    "friction0.3": ["boundaries.x_min_friction=0.3"],
     "plain": ["bodies.0.shape.subtract=[]"],
     "altgroove": ["bodies.0.shape.subtract.0.x_min=0.5", "bodies.0.shape.subtract.0.x_max=1.0",
                   "bodies.0.shape.subtract.1.x_min=1.5", "bodies.0.shape.subtract.1.x_max=2.0"],
@@ -140,7 +146,11 @@ for _h in FULL_LADDER[::-1]:
             declare(_m, _v, _h, "", "full")
 for _tier, _list in SENSITIVITY_ROWS.items():
     for _m, _v in _list:
-        for _var in VARIANTS:
+        for _var in ("", "plain", "altgroove"):
+            declare(_m, _v, SENSITIVITY_CELL[_tier], _var, _tier)
+for _tier, _list in FRICTION_ROWS.items():
+    for _m, _v in _list:
+        for _var in ("", "friction0.1", "friction0.3"):
             declare(_m, _v, SENSITIVITY_CELL[_tier], _var, _tier)
 for _name, (_scene, _sets, _tier) in _declared.items():
     _run = _reusable(_name, _sets)
@@ -217,7 +227,10 @@ def check_row(material, v0, cell, bound, why):
     CASE.metric(f"face_radius_{t}", m["final_face_radius_cm"], "cm", doc="final impact-face radius")
     CASE.metric(f"arrest_time_{t}", m["time_of_arrest_us"], "us", doc="momentum towards the wall no longer positive")
     CASE.metric(f"peak_plastic_strain_{t}", m.get("peak_plastic_strain", float("nan")),
-                doc="largest equivalent plastic strain at the end")
+                doc="largest equivalent plastic strain at the end (the corner of the impact face at the axis)")
+    if "peak_plastic_strain_at_stop" in m:  # binaries before it have the end value only
+        CASE.metric(f"peak_plastic_strain_at_stop_{t}", m["peak_plastic_strain_at_stop"],
+                    doc="the same when the stop criterion was met (before the ringing)")
     CASE.metric(f"energy_floor_fraction_{t}", r["floor_fraction"],
                 doc=f"internal energy added by the E >= 0 floor / E0 ({r['floor_count']} floors)")
     CASE.metric(f"wall_seconds_{t}", r["summary"]["wall_seconds"], "s", doc="solver wall time, 1 thread")
@@ -289,26 +302,28 @@ def test_grid_study_quick():
 
 
 def sensitivity(tier):
-    """Plain cylinder and the alternative groove placement beside the default, same grid."""
+    """Plain cylinder and the alternative groove placement beside the default, and wall
+    friction beside free slip, on the same grid."""
     cell = SENSITIVITY_CELL[tier]
-    for material, v0 in SENSITIVITY_ROWS[tier]:
+    cases = [(m, v, var) for m, v in SENSITIVITY_ROWS[tier] for var in ("plain", "altgroove")]
+    cases += [(m, v, var) for m, v in FRICTION_ROWS[tier] for var in ("friction0.1", "friction0.3")]
+    for material, v0, variant in cases:
         base = measure(material, v0, cell)["length"]
         exp, _ = experiment(material, v0)
-        for variant in ("plain", "altgroove"):
-            r = measure(material, v0, cell, variant)
-            t = tag(material, v0, cell, variant)
-            print(f"taylor sensitivity {t}: L {r['length']:.4f} cm against {base:.4f} with the default "
-                  f"grooves ({r['length'] - base:+.4f} cm, {100 * (r['length'] / exp - 1):+.2f} % vs experiment)")
-            CASE.metric(f"final_length_{t}", r["length"], "cm", rtol=1e-6, doc=f"{variant}, cell {cell} cm")
-            CASE.metric(f"sensitivity_cm_{t}", r["length"] - base, "cm", doc="L(variant) - L(default grooves)")
-            assert CASE.gate(f"{t}: stop criterion met", 1.0 if r["monitor"]["criterion_met"] else 0.0,
-                             ">=", 1.0, r["monitor"]["stop_reason"])
-            assert CASE.gate(f"{t}: ledger energy balance / E0", r["imbalance"], "<=", LEDGER_BOUND,
-                             "open problem")
+        r = measure(material, v0, cell, variant)
+        t = tag(material, v0, cell, variant)
+        print(f"taylor sensitivity {t}: L {r['length']:.4f} cm against {base:.4f} with the default "
+              f"scene ({r['length'] - base:+.4f} cm, {100 * (r['length'] / exp - 1):+.2f} % vs experiment)")
+        CASE.metric(f"final_length_{t}", r["length"], "cm", rtol=1e-6, doc=f"{variant}, cell {cell} cm")
+        CASE.metric(f"sensitivity_cm_{t}", r["length"] - base, "cm", doc="L(variant) - L(default scene: grooves as the spec, free slip)")
+        assert CASE.gate(f"{t}: stop criterion met", 1.0 if r["monitor"]["criterion_met"] else 0.0,
+                         ">=", 1.0, r["monitor"]["stop_reason"])
+        assert CASE.gate(f"{t}: ledger energy balance / E0", r["imbalance"], "<=", LEDGER_BOUND,
+                         "open problem")
 
 
 @pytest.mark.quick
-def test_groove_sensitivity_quick():
+def test_sensitivity_quick():
     sensitivity("quick")
 
 
@@ -334,7 +349,7 @@ def test_grid_study_full(material):
 
 
 @pytest.mark.full
-def test_groove_sensitivity_full():
+def test_sensitivity_full():
     sensitivity("full")
 
 
