@@ -6,6 +6,12 @@
 /// extra layers on each side let a particle domain reach past the boundary without special
 /// cases in the shape functions. The grid only carries what the step needs for derivatives;
 /// all material state lives on the particles.
+///
+/// Velocity fields (contact, M6): with F > 1 fields every node array holds F layers of
+/// layer_size() nodes, one per body; field f's node (i, j) is at index(i, j) + f * layer_size().
+/// A particle reaches its body's layer through its stencil (locate_particles folds the layer
+/// into the stencil's first row), so every stage that scatters or gathers works per field
+/// unchanged, and every node loop over node_count() covers all layers.
 
 #include <cstddef>
 #include <vector>
@@ -19,7 +25,7 @@ class Grid {
   static constexpr int kGhost = 3;
 
   Grid() = default;
-  Grid(double x_min, double y_min, double h, int cells_x, int cells_y);
+  Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int fields = 1);
 
   double h() const { return h_; }
   int cells_x() const { return cells_x_; }
@@ -32,7 +38,11 @@ class Grid {
   /// Node counts including ghosts.
   int stride() const { return cells_x_ + 1 + 2 * kGhost; }
   int rows() const { return cells_y_ + 1 + 2 * kGhost; }
-  std::size_t node_count() const { return static_cast<std::size_t>(stride()) * rows(); }
+  std::size_t layer_size() const { return static_cast<std::size_t>(stride()) * rows(); }
+  /// Velocity fields (1 without contact).
+  int fields() const { return fields_; }
+  /// Nodes in every node array: all layers.
+  std::size_t node_count() const { return layer_size() * static_cast<std::size_t>(fields_); }
 
   /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
   std::size_t index(int i, int j) const {
@@ -41,8 +51,10 @@ class Grid {
   double node_x(int i) const { return x_min_ + h_ * i; }
   double node_y(int j) const { return y_min_ + h_ * j; }
   /// Logical index (i, j) of a storage index.
-  int i_of(std::size_t n) const { return static_cast<int>(n % stride()) - kGhost; }
-  int j_of(std::size_t n) const { return static_cast<int>(n / stride()) - kGhost; }
+  int i_of(std::size_t n) const { return static_cast<int>(in_layer(n) % stride()) - kGhost; }
+  int j_of(std::size_t n) const { return static_cast<int>(in_layer(n) / stride()) - kGhost; }
+  /// The index within its layer.
+  std::size_t in_layer(std::size_t n) const { return fields_ == 1 ? n : n % layer_size(); }
 
   // Node fields, one array each (structure of arrays), all node_count() long.
   std::vector<double> mass;        ///< m_i [g]
@@ -54,10 +66,15 @@ class Grid {
   std::vector<double> half_y;
   std::vector<double> delta_x;     ///< v_i^{n+1} - v_i^n after boundary conditions [cm/us]
   std::vector<double> delta_y;
+  // Contact only (fields() > 1), empty otherwise:
+  std::vector<double> mass_gradient_x;  ///< sum_p m_p dS_ip/dx per field: the body's interface normal [g/cm]
+  std::vector<double> mass_gradient_y;
+  std::vector<double> contact_heat;     ///< specific energy the contact gives the particles at this node [cm^2/us^2]
 
  private:
   double x_min_ = 0, y_min_ = 0, h_ = 1;
   int cells_x_ = 0, cells_y_ = 0;
+  int fields_ = 1;
 };
 
 }  // namespace inchm

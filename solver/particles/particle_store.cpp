@@ -28,12 +28,14 @@ void ParticleStore::resize(std::size_t n) {
   for (auto* f : real_fields()) f->resize(n, 0.0);
   material.resize(n, 0);
   id.resize(n, 0);
+  if (has_fields) field.resize(n, 0);
 }
 
 void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   for (auto* f : real_fields()) compact_one(*f, keep);
   compact_one(material, keep);
   compact_one(id, keep);
+  if (has_fields) compact_one(field, keep);
 }
 
 }  // namespace inchm

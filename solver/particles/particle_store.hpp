@@ -32,6 +32,11 @@ struct ParticleStore {
   bool has_labels = false;
   std::vector<double> label_x, label_y;  ///< [cm]
 
+  // Optional: contact ([contact]): the velocity field (= body index) each particle moves on;
+  // snapshot dataset "velocity_field".
+  bool has_fields = false;
+  std::vector<std::int32_t> field;
+
   // Optional: solids (allocated only when a material has a strength model; gas-only scenes
   // carry none). State, written to snapshots ("stress_deviator" N x 3 = xx, yy, xy, plus the
   // derived "stress_deviator_tt", "plastic_strain", "plastic_strain_rate"):

@@ -217,12 +217,12 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   s.file = file;
   s.overrides = overrides;
   const std::vector<std::string> known{"run",    "grid",      "numerics", "viscosity", "boundaries",
-                                       "output", "materials", "bodies",   "body_force", "monitors"};
+                                       "output", "materials", "bodies",   "body_force", "monitors", "contact"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
       throw InputError(where_of(node, file), "unknown block '" + std::string(key.str()) +
                                                  "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
-                                                 "bodies, body_force, monitors)");
+                                                 "bodies, body_force, monitors, contact)");
   }
   auto table_or_empty = [&](const std::string& name, bool required) -> const toml::table& {
     static const toml::table empty;
@@ -393,6 +393,15 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     make_body_force(s);  // validate against the rest of the scene now, not at run time
   }
 
+  // Contact (optional): its presence gives every body its own velocity field.
+  if (const toml::node* ct = root.get("contact")) {
+    if (!ct->is_table()) throw InputError(where_of(*ct, file), "'contact' must be a table [contact]");
+    s.contact = read_block(*ct->as_table(), specs::contact(), file, "contact");
+    if (s.contact->real("friction") < 0.0) s.contact->fail("friction", "must be >= 0");
+    if (s.bodies.size() < 2)
+      throw InputError(where_of(*ct, file), "[contact] needs at least two bodies (each body gets its own velocity field)");
+  }
+
   // Monitors (optional): [[monitors]] tables, each with its type's keys.
   if (const toml::node* mons = root.get("monitors")) {
     if (!mons->is_array_of_tables())
@@ -418,6 +427,7 @@ std::string Scene::effective_toml() const {
   for (const Block* b : {&run, &grid, &numerics, &viscosity, &boundaries, &output})
     os << "\n[" << b->path() << "]\n" << b->to_toml();
   if (!body_force_type.empty()) os << "\n[body_force]\n" << body_force.to_toml();
+  if (contact) os << "\n[contact]\n" << contact->to_toml();
   for (const auto& m : monitor_blocks) os << "\n[[monitors]]\n" << m.to_toml();
   for (std::size_t k = 0; k < material_blocks.size(); ++k) {
     os << "\n[[materials]]\n" << material_blocks[k].to_toml();
@@ -458,6 +468,8 @@ std::string scene_reference_markdown() {
   for (const BlockSpec* b : {&specs::gravity(), &specs::manufactured_wave()}) os << block_reference_markdown(*b);
   os << "\n## Monitors\n\nMeasurements during the run: `[[monitors]]` tables; their numbers go to summary.json `metrics`.\n\n";
   os << block_reference_markdown(specs::rod_impact());
+  os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they touch).\n\n";
+  os << block_reference_markdown(specs::contact());
   return os.str();
 }
 

@@ -64,6 +64,7 @@ struct Scene {
   Block body_force;              ///< [body_force], when body_force_type is not empty
   std::string body_force_type;   ///< "gravity" | "manufactured_wave" | "" (none)
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
+  std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::vector<std::string> overrides;
 
   // Resolved settings.

@@ -197,4 +197,19 @@ const BlockSpec& rod_impact() {
   return s;
 }
 
+const BlockSpec& contact() {
+  static const BlockSpec s{"contact",
+      "Contact between bodies (M6). With this block every body moves on its own velocity field on the "
+      "grid; where two or more bodies share a node, the normal of their interface comes from the "
+      "bodies' mass gradients and approaching normal velocities are made equal (momentum-conserving), "
+      "so bodies can slide and separate. Absent: all bodies share one velocity field (they stick).",
+      {q("friction", "0", units::dimensionless(),
+         "Coulomb coefficient between bodies (0 = free slip): the tangential velocity change is at most "
+         "friction * the normal one"),
+       c("heat", "\"internal\"", {"internal", "ledger"},
+         "internal: the kinetic energy the contact removes is given to the particles at the contact nodes as "
+         "internal energy (total energy conserved); ledger: booked as contact_work instead")}};
+  return s;
+}
+
 }  // namespace inchm::scene::specs

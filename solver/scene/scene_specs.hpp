@@ -20,5 +20,6 @@ const BlockSpec& polygon();
 const BlockSpec& gravity();
 const BlockSpec& manufactured_wave();
 const BlockSpec& rod_impact();
+const BlockSpec& contact();
 
 }  // namespace inchm::scene::specs

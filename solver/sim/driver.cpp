@@ -54,7 +54,8 @@ Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& b) {
       now.momentum_y + l.outflow_momentum_y - b.momentum_y - l.boundary_impulse_y - l.body_force_impulse_y;
   out.momentum_error = std::hypot(px, py);
   out.energy_imbalance = now.total_energy() - (b.energy + l.boundary_work - l.outflow_energy - l.smoothing_to_ledger +
-                                               l.energy_floor_added + l.body_force_work);
+                                               l.energy_floor_added + l.body_force_work + l.contact_work +
+                                               l.contact_heat);
   const double scale = std::max({std::abs(b.energy), std::abs(now.total_energy()), 1e-300});
   out.energy_error_rel = out.energy_imbalance / scale;
   return out;
@@ -74,7 +75,7 @@ class OutputFolder {
                 "boundary_work,boundary_impulse_x,boundary_impulse_y,smoothing_dissipation,smoothing_to_ledger,"
                 "transfer_mismatch,outflow_mass,outflow_momentum_x,outflow_momentum_y,outflow_energy,"
                 "energy_floor_added,energy_floor_count,energy_imbalance,particles,body_force_work,"
-                "body_force_impulse_x,body_force_impulse_y,friction_work\n";
+                "body_force_impulse_x,body_force_impulse_y,friction_work,contact_work,contact_heat\n";
     history_.precision(17);
     materials_.open(dir_ / "materials.csv");
     materials_ << "step,time,material,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,x_min,x_max,y_min,"
@@ -92,7 +93,8 @@ class OutputFolder {
              << l.outflow_mass << ',' << l.outflow_momentum_x << ',' << l.outflow_momentum_y << ','
              << l.outflow_energy << ',' << l.energy_floor_added << ',' << l.energy_floor_count << ','
              << bal.energy_imbalance << ',' << t.particles << ',' << l.body_force_work << ','
-             << l.body_force_impulse_x << ',' << l.body_force_impulse_y << ',' << l.friction_work << '\n';
+             << l.body_force_impulse_x << ',' << l.body_force_impulse_y << ',' << l.friction_work << ','
+             << l.contact_work << ',' << l.contact_heat << '\n';
     for (std::size_t m = 0; m + 1 < sums.size(); ++m) {
       const auto& s = sums[m];
       materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ','
@@ -143,7 +145,8 @@ class OutputFolder {
       fields.push_back({"plastic_strain", ps.plastic_strain.data(), n, 1, "1"});
       fields.push_back({"plastic_strain_rate", ps.plastic_strain_rate.data(), n, 1, "1/us"});
     }
-    const std::vector<io::IntFieldView> ints{{"material", ps.material.data(), n}, {"id", ps.id.data(), n}};
+    std::vector<io::IntFieldView> ints{{"material", ps.material.data(), n}, {"id", ps.id.data(), n}};
+    if (ps.has_fields) ints.push_back({"velocity_field", ps.field.data(), n});  // contact: the body each moves with
     io::SnapshotAttributes attr;
     attr.time = sim_.time;
     attr.step = sim_.step;
@@ -166,6 +169,9 @@ class OutputFolder {
                     {"ledger_body_force_impulse_x", l.body_force_impulse_x},
                     {"ledger_body_force_impulse_y", l.body_force_impulse_y},
                     {"ledger_friction_work", l.friction_work},
+                    {"ledger_contact_work", l.contact_work},
+                    {"ledger_contact_heat", l.contact_heat},
+                    {"ledger_contact_impulse_residual", l.contact_impulse_residual},
                     {"initial_mass", base.mass},
                     {"initial_momentum_x", base.momentum_x},
                     {"initial_momentum_y", base.momentum_y},
@@ -256,6 +262,18 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool with
   for (std::size_t p = 0; p < n; ++p)
     if (!(ps.mass[p] > 0 && ps.volume[p] > 0 && ps.density[p] > 0 && ps.half_x[p] > 0 && ps.half_y[p] > 0))
       throw InputError(where, "particle " + std::to_string(p) + " has a non-positive mass, volume, density or domain");
+  if (ps.has_fields) {
+    // Contact: which body's velocity field each particle moves on; a dump must say (it cannot
+    // be recovered from the particles).
+    auto it = snap.int_fields.find("velocity_field");
+    if (it == snap.int_fields.end())
+      throw InputError(where, "dump has no dataset 'velocity_field' (the scene has [contact]: each particle's body)");
+    ps.field = it->second;
+    for (auto f : ps.field)
+      if (f < 0 || f >= sim.grid.fields())
+        throw InputError(where, "dump's velocity_field refers to body " + std::to_string(f) + " but the scene has " +
+                                    std::to_string(sim.grid.fields()));
+  }
   for (auto m : ps.material)
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       throw InputError(where, "dump refers to material " + std::to_string(m) + " but the scene has " +
@@ -323,6 +341,11 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool with
   bool friction = false;  // likewise, dumps of runs without wall friction need not carry it
   for (const auto& b : sim.boundaries) friction = friction || b.friction > 0.0;
   if (friction) l.friction_work = number("ledger_friction_work");
+  if (sim.settings.contact) {  // likewise for contact
+    l.contact_work = number("ledger_contact_work");
+    l.contact_heat = number("ledger_contact_heat");
+    l.contact_impulse_residual = number("ledger_contact_impulse_residual");
+  }
   base.mass = number("initial_mass");
   base.momentum_x = number("initial_momentum_x");
   base.momentum_y = number("initial_momentum_y");
@@ -425,7 +448,10 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
                            .add("body_force_work", l.body_force_work)
                            .add("body_force_impulse_x", l.body_force_impulse_x)
                            .add("body_force_impulse_y", l.body_force_impulse_y)
-                           .add("friction_work", l.friction_work))
+                           .add("friction_work", l.friction_work)
+                           .add("contact_work", l.contact_work)
+                           .add("contact_heat", l.contact_heat)
+                           .add("contact_impulse_residual", l.contact_impulse_residual))
         .add("materials", per_material)
         .add("step_plan", [&] {
           std::vector<std::string> names;

@@ -4,7 +4,7 @@
 ///
 /// Closed box: total energy = initial. Open problem:
 ///   E_total(t) = E_total(0) + boundary_work - outflow_energy - smoothing_to_ledger
-///                + energy_floor_added + body_force_work.
+///                + energy_floor_added + body_force_work + contact_work + contact_heat.
 /// The FLIP transfer mismatch is always returned to internal energy; its total is reported so
 /// the size of the correction is visible.
 
@@ -26,6 +26,12 @@ struct Ledger {
   double energy_floor_added = 0;     ///< internal energy those floors added
   double body_force_work = 0;        ///< work of the body force, dt sum_i f_body,i . v_i^{n+1/2}
   double body_force_impulse_x = 0, body_force_impulse_y = 0;  ///< dt sum_i f_body,i [g cm/us]
+  /// Contact (M6): kinetic energy the contact corrections added to the grid (< 0: removed); with
+  /// [contact] heat = "internal" the same amount is given back as internal energy (contact_heat)
+  /// and it is not part of the balance; with heat = "ledger" it is (like boundary_work).
+  double contact_work = 0;
+  double contact_heat = 0;           ///< internal energy given to particles by the contact
+  double contact_impulse_residual = 0;  ///< |sum of the contact's momentum changes| (round-off scale)
 };
 
 }  // namespace inchm

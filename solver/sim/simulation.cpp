@@ -12,7 +12,8 @@ namespace inchm {
 
 Simulation::Simulation(const scene::Scene& scene)
     : geometry(scene.geometry),
-      grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y),
+      grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y,
+           scene.contact ? static_cast<int>(scene.bodies.size()) : 1),
       boundaries(scene.sides),
       scene_(&scene) {
   settings.shape = scene.shape;
@@ -39,6 +40,12 @@ Simulation::Simulation(const scene::Scene& scene)
       materials.back().strength = st->second.make(*sb, *materials.back().eos);
       particles.has_strength = true;  // the deviator fields are allocated from here on
     }
+  }
+  if (scene.contact) {
+    settings.contact = true;
+    settings.contact_friction = scene.contact->real("friction");
+    settings.contact_heat_to_internal = scene.contact->text("heat") == "internal";
+    particles.has_fields = true;
   }
   body_force.model = make_body_force(scene);
   particles.has_labels = body_force && body_force.model->needs_labels();
@@ -124,6 +131,7 @@ void seed_particles(Simulation& sim) {
   }
   if (ps.size() == 0) throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
   for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
+  if (ps.has_fields) ps.field = body_of;  // contact: each body its own velocity field
   if (ps.has_labels) {  // the Lagrangian label is where the particle starts
     ps.label_x = ps.x;
     ps.label_y = ps.y;

@@ -40,6 +40,9 @@ struct SchemeSettings {
   double c_linear = 0.2, c_quadratic = 2.0;
   double cfl = 0.4, max_dt = 1e30;
   double max_volume_change = 0.2;    ///< dt |div v| bound
+  bool contact = false;              ///< [contact]: one velocity field per body
+  double contact_friction = 0;       ///< Coulomb coefficient between bodies
+  bool contact_heat_to_internal = true;  ///< contact's kinetic-energy loss -> particles' E (else ledger)
 };
 
 class Simulation {
@@ -63,6 +66,7 @@ class Simulation {
   double dt = 0;               ///< the step being taken (set by the driver before the plan runs)
   double dt_stable = 0;        ///< the stability limit found by choose_time_step
   std::array<double, 4> piston_offset{};  ///< how far each piston face has moved in [cm]
+  long contact_nodes = 0;      ///< nodes where bodies were in contact in the last step (diagnostic)
 
   /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c), then
   /// each strength model (Y, G at that state; solids only).

@@ -11,7 +11,11 @@ namespace inchm {
 StepPlan build_step_plan(const Simulation& sim) {
   StepPlan plan;
   plan.push_back({"locate_particles", "shape weights and gradients at x^n", &locate_particles});
-  plan.push_back({"project_to_grid", "node mass and momentum, v_i^n", &project_to_grid});
+  const bool contact = sim.settings.contact;
+  plan.push_back({"project_to_grid",
+                  contact ? "node mass and momentum, v_i^n, and the mass gradient, per body's velocity field"
+                          : "node mass and momentum, v_i^n",
+                  &project_to_grid});
   // Solids (a material with a strength model) add the stress deviator: its predictor inside
   // predict_half_step, its own force stage and its update (stages/strength.hpp).
   const bool solid = sim.particles.has_strength;
@@ -35,6 +39,11 @@ StepPlan build_step_plan(const Simulation& sim) {
     plan.push_back({"body_force", "f_i += sum_p S_ip m_p g_p(t^{n+1/2}) (" + sim.body_force.model->name() + ")",
                     &body_force});
   plan.push_back({"advance_nodes", "v_i^{n+1/2}, v_i^{n+1}; walls, axis, pistons; boundary work", &advance_nodes});
+  if (contact)
+    plan.push_back({"resolve_contact",
+                    "bodies sharing a node: approaching normal velocities equalised along the mass-gradient normal "
+                    "(momentum-conserving), Coulomb friction; bodies separate freely",
+                    &resolve_contact});
   if (sim.body_force)
     plan.push_back({"body_force_work", "body-force work dt f_body . v^{n+1/2} and impulse into the ledger",
                     &body_force_work});
@@ -43,6 +52,9 @@ StepPlan build_step_plan(const Simulation& sim) {
                     "deviatoric work into E; S^{n+1} (Jaumann, Hooke, von Mises radial return), plastic strain and rate",
                     &update_deviator});
   plan.push_back({"update_particles", "density, energy, FLIP/PIC velocity, position and domain", &update_particles});
+  if (contact && sim.settings.contact_heat_to_internal)
+    plan.push_back({"contact_heating", "the kinetic energy the contact removed, into the particles' internal energy",
+                    &contact_heating});
   if (sim.settings.flip_in_shocks < 1.0 && (sim.settings.c_linear > 0.0 || sim.settings.c_quadratic > 0.0))
     plan.push_back({"smooth_velocity_in_shocks",
                     "relax particle velocities to the local mean where q dominates (momentum-conserving)",

@@ -1,0 +1,139 @@
+// Contact between bodies (M6): one velocity field per body on the shared grid; at the nodes
+// that several bodies reach, approaching normal velocities are made equal, tangential ones are
+// left alone (free slip) or limited by Coulomb friction, and the bodies separate freely.
+//
+// Scheme (after advance_nodes has given every field its v^{n+1/2}, dv = v^{n+1} - v^n and the
+// wall constraints):
+// - Normal of body f at node i: n_f = (G_f - sum_{c != f} G_c) / |...|, G_c = sum_{p in c} m_p
+//   grad S_ip with the gradient taken at the particle, i.e. minus the gradient of body c's mass
+//   density at the node: it points out of body c. The other bodies' G point out of them, i.e.
+//   towards f, so the difference is body f's outward interface normal, and for two bodies
+//   n_2 = -n_1 exactly. Components a wall or the axis holds at that node are left out.
+// - Centre-of-mass velocity at n+1: v_cm = sum_f m_f v_f^{n+1} / sum_f m_f. Body f approaches
+//   when (v_f^{n+1} - v_cm) . n_f > 0; then its normal relative velocity is removed,
+//   dv_f -= ((v_f - v_cm) . n_f) n_f, and with friction mu its tangential relative velocity is
+//   reduced by at most mu times that normal change (stick if it needs less). The half-step
+//   velocity follows the increment, v^{n+1/2} = v^n + dv/2, so the particles' work, FLIP update
+//   and positions all see the corrected field.
+// - Momentum: for two bodies the changes m_1 dv_1 and m_2 dv_2 are equal and opposite (the same
+//   normal, the same relative velocity); any residual (three or more bodies at a node, round-off)
+//   is spread over the bodies at the node in proportion to mass, so the total is exact.
+// - Energy: the node's kinetic-energy change beyond the work identity, sum_f [m_f (v.dv +
+//   |dv|^2/2) - dt f_f . v_f^{n+1/2}], differs from before the correction by W (< 0 for an
+//   inelastic impact). With heat = "internal" (default) -W goes to the particles of the node as
+//   internal energy, weighted by the mass projection's S_ip m_p (contact_heating), so the total
+//   energy is conserved to round-off; with heat = "ledger" W is booked as contact_work.
+#include <cmath>
+
+#include "sim/simulation.hpp"
+#include "stages/constraints.hpp"
+#include "stages/parallel.hpp"
+#include "stages/stages.hpp"
+#include "stages/stencil.hpp"
+
+namespace inchm {
+namespace {
+
+/// The node's energy beyond the work identity (as advance_nodes books for walls).
+inline double node_excess(const Grid& g, std::size_t k, double dt) {
+  const double m = g.mass[k];
+  const double vx = g.velocity_x[k], vy = g.velocity_y[k], dx = g.delta_x[k], dy = g.delta_y[k];
+  return m * (vx * dx + vy * dy + 0.5 * (dx * dx + dy * dy)) - dt * (g.force_x[k] * g.half_x[k] + g.force_y[k] * g.half_y[k]);
+}
+
+}  // namespace
+
+void resolve_contact(Simulation& sim) {
+  Grid& g = sim.grid;
+  const double dt = sim.dt, mu = sim.settings.contact_friction;
+  const bool to_internal = sim.settings.contact_heat_to_internal;
+  const auto cons = constraints(sim);
+  const int fields = g.fields();
+  const std::size_t layer = g.layer_size();
+  // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
+  const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
+    double mass = 0.0, px = 0.0, py = 0.0, gx = 0.0, gy = 0.0;
+    int present = 0;
+    for (int f = 0; f < fields; ++f) {
+      const std::size_t k = i + f * layer;
+      g.contact_heat[k] = 0.0;
+      const double m = g.mass[k];
+      if (!(m > 0.0)) continue;
+      ++present;
+      mass += m;
+      px += m * (g.velocity_x[k] + g.delta_x[k]);
+      py += m * (g.velocity_y[k] + g.delta_y[k]);
+      gx += g.mass_gradient_x[k];
+      gy += g.mass_gradient_y[k];
+    }
+    if (present < 2) return;
+    const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
+    bool held[2] = {false, false};
+    for (const auto& c : cons)
+      if (c.holds(pos)) held[c.axis] = true;
+    if (held[0] && held[1]) return;
+    const double cmx = px / mass, cmy = py / mass;
+    double before = 0.0, rx = 0.0, ry = 0.0;
+    for (int f = 0; f < fields; ++f) {
+      const std::size_t k = i + f * layer;
+      const double m = g.mass[k];
+      if (!(m > 0.0)) continue;
+      before += node_excess(g, k, dt);
+      double nx = held[0] ? 0.0 : 2.0 * g.mass_gradient_x[k] - gx;
+      double ny = held[1] ? 0.0 : 2.0 * g.mass_gradient_y[k] - gy;
+      const double len = std::hypot(nx, ny);
+      if (!(len > 0.0)) continue;
+      nx /= len, ny /= len;
+      const double relx = g.velocity_x[k] + g.delta_x[k] - cmx, rely = g.velocity_y[k] + g.delta_y[k] - cmy;
+      const double vn = relx * nx + rely * ny;
+      if (!(vn > 0.0)) continue;  // separating or sliding: the bodies move freely
+      double cx = -vn * nx, cy = -vn * ny;
+      if (mu > 0.0) {
+        const double tx = relx - vn * nx, ty = rely - vn * ny, slip = std::hypot(tx, ty);
+        if (slip > 0.0) {
+          const double take = std::min(mu * vn, slip) / slip;  // stick when mu vn covers the slip
+          cx -= take * tx, cy -= take * ty;
+        }
+      }
+      g.delta_x[k] += cx, g.delta_y[k] += cy;
+      rx += m * cx, ry += m * cy;
+    }
+    // Exact momentum: whatever the corrections do not cancel, all bodies at the node share.
+    const double sx = rx / mass, sy = ry / mass;
+    double after = 0.0;
+    for (int f = 0; f < fields; ++f) {
+      const std::size_t k = i + f * layer;
+      if (!(g.mass[k] > 0.0)) continue;
+      g.delta_x[k] -= sx, g.delta_y[k] -= sy;
+      g.half_x[k] = held[0] ? g.half_x[k] : g.velocity_x[k] + 0.5 * g.delta_x[k];
+      g.half_y[k] = held[1] ? g.half_y[k] : g.velocity_y[k] + 0.5 * g.delta_y[k];
+      after += node_excess(g, k, dt);
+    }
+    const double work = after - before;
+    acc[0] += work;
+    acc[1] += std::hypot(rx, ry);
+    acc[2] += 1.0;
+    if (to_internal)
+      for (int f = 0; f < fields; ++f) g.contact_heat[i + f * layer] = -work / mass;
+  });
+  sim.ledger.contact_work += sums[0];
+  sim.ledger.contact_impulse_residual += sums[1];
+  sim.contact_nodes = static_cast<long>(sums[2]);
+}
+
+void contact_heating(Simulation& sim) {
+  auto& ps = sim.particles;
+  const Grid& g = sim.grid;
+  // The same weights as the mass projection: sum_p m_p S_ip = m_i per field, so the particles
+  // of node i receive exactly m_i q_i in total.
+  const auto sums = parallel_sums<1>(ps.size(), [&](std::size_t p, std::array<double, 1>& acc) {
+    double q = 0.0;
+    for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) { q += s * g.contact_heat[i]; });
+    if (q == 0.0) return;
+    ps.energy[p] += q;
+    acc[0] += ps.mass[p] * q;
+  });
+  sim.ledger.contact_heat += sums[0];
+}
+
+}  // namespace inchm

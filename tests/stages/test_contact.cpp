@@ -1,0 +1,235 @@
+// Contact between bodies (M6, solver/stages/contact.cpp): each body on its own velocity field.
+// - A closed box with an elastoplastic disc thrown into a plate: energy (with the contact's
+//   heat or its ledger term) and momentum (against the walls' impulse) to round-off, planar and
+//   axisymmetric, with and without friction; the contact did act.
+// - Two elastic blocks meeting head on separate again with [contact]; with one shared field
+//   (no [contact]) they stay stuck: the test that the contact is what lets them go.
+// - Restart from a mid-run dump continues bit for bit (the velocity field is in the dump); a
+//   dump without it is an input error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "io/snapshot.hpp"
+#include "sim/diagnostics.hpp"
+#include "sim/driver.hpp"
+#include "support/scene_fixture.hpp"
+
+namespace inchm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kSteel = R"([[materials]]
+name = "steel"
+[materials.eos]
+type = "mie_gruneisen"
+rho0 = "7.85 g/cm3"
+c0 = "4.67 km/s"
+n = 5
+gruneisen = 2
+[materials.strength]
+type = "ideal_elastoplastic"
+yield_strength = "0.7 GPa"
+poisson_ratio = 0.28
+)";
+
+/// A steel disc at 500 m/s (and 100 m/s sideways) into a steel plate, in a closed box.
+std::string disc_into_plate(const std::string& geometry, const std::string& contact) {
+  const bool axi = geometry == "axisymmetric";
+  return std::string("[run]\nend_time = 100.0\n[grid]\ngeometry = \"") + geometry +
+         "\"\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.5\ncell = 0.03125\n[boundaries]\ny_min = \"" +
+         (axi ? "axis" : "wall") + "\"\n" + contact + kSteel + R"([[bodies]]
+material = "steel"
+density = "7.85 g/cm3"
+velocity = ["500 m/s", "100 m/s"]
+[bodies.shape]
+type = "disc"
+centre = [0.3, 0.2]
+radius = 0.15
+[[bodies]]
+material = "steel"
+density = "7.85 g/cm3"
+[bodies.shape]
+type = "rectangle"
+x_min = 0.47
+x_max = 0.8
+y_min = 0.0
+y_max = 0.4
+)";
+}
+
+struct Variant {
+  std::string geometry;
+  std::string contact;
+};
+
+class ContactBox : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(ContactBox, ConservesMomentumAndEnergyAndActs) {
+  const auto& v = GetParam();
+  const auto scene = testing::scene_from_text(disc_into_plate(v.geometry, v.contact));
+  Simulation sim(scene);
+  seed_particles(sim);
+  ASSERT_EQ(sim.grid.fields(), 2);
+  const auto start = conserved_sums(sim.particles, 1).back();
+  double force_impulse = 0;
+  locate_particles(sim);
+  project_to_grid(sim);
+  pressure_at_n(sim);
+  choose_time_step(sim);
+  long contact_steps = 0;
+  for (int k = 0; k < 600; ++k) {
+    sim.dt = sim.dt_stable;
+    for (const auto& stage : sim.plan) stage.run(sim);
+    for (std::size_t i = 0; i < sim.grid.node_count(); ++i)
+      force_impulse += sim.dt * std::hypot(sim.grid.force_x[i], sim.grid.force_y[i]);
+    contact_steps += sim.contact_nodes > 0;
+    sim.time += sim.dt;
+    ++sim.step;
+  }
+  const auto end = conserved_sums(sim.particles, 1).back();
+  const auto& l = sim.ledger;
+  EXPECT_GT(contact_steps, 300);
+  EXPECT_LT(l.contact_work, -1e-6 * start.total_energy());  // an inelastic impact: it took energy
+  if (sim.settings.contact_heat_to_internal)
+    EXPECT_NEAR(l.contact_heat, -l.contact_work, 1e-12 * start.total_energy());  // all of it returned
+  else
+    EXPECT_EQ(l.contact_heat, 0.0);
+  EXPECT_EQ(end.mass, start.mass);
+  const double ledger = l.boundary_work - l.smoothing_to_ledger + l.energy_floor_added + l.contact_work + l.contact_heat;
+  const double drift = std::abs(end.total_energy() - start.total_energy() - ledger) / start.total_energy();
+  EXPECT_LE(drift, 1e-12);
+  const double scale = force_impulse + l.boundary_impulse_magnitude;
+  EXPECT_LE(std::abs(end.momentum_x - start.momentum_x - l.boundary_impulse_x) / scale, 1e-12);
+  if (v.geometry == "planar")
+    EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - l.boundary_impulse_y) / scale, 1e-12);
+  std::string label = v.contact;
+  std::replace(label.begin(), label.end(), '\n', ' ');
+  std::cout << "[ measured ] " << v.geometry << " " << label
+            << ": energy drift " << drift << ", contact work / E0 " << l.contact_work / start.total_energy()
+            << ", contact steps " << contact_steps << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, ContactBox,
+    ::testing::Values(Variant{"planar", "[contact]\n"}, Variant{"axisymmetric", "[contact]\n"},
+                      Variant{"planar", "[contact]\nfriction = 0.3\n"},
+                      Variant{"axisymmetric", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n"}),
+    [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
+
+/// Two steel blocks 0.5 cm long meeting at x = 1 with +-10 m/s (uniaxial strain).
+std::string head_on(bool contact) {
+  return std::string(R"([run]
+end_time = 3.0
+[grid]
+x_min = 0.0
+x_max = 2.0
+y_min = 0.0
+y_max = 0.0625
+cell = 0.03125
+[output]
+times = [1.5]
+)") + (contact ? "[contact]\n" : "") + kSteel + R"([[bodies]]
+material = "steel"
+density = "7.85 g/cm3"
+velocity = ["10 m/s", 0]
+[bodies.shape]
+type = "rectangle"
+x_min = 0.5
+x_max = 1.0
+y_min = 0.0
+y_max = 0.0625
+[[bodies]]
+material = "steel"
+density = "7.85 g/cm3"
+velocity = ["-10 m/s", 0]
+[bodies.shape]
+type = "rectangle"
+x_min = 1.0
+x_max = 1.5
+y_min = 0.0
+y_max = 0.0625
+)";
+}
+
+/// Momentum of the left block (particles starting left of x = 1) after end_time.
+double left_momentum(bool contact, double* gap = nullptr) {
+  const auto scene = testing::scene_from_text(head_on(contact));
+  Simulation sim(scene);
+  seed_particles(sim);
+  std::vector<char> left(sim.particles.size());
+  for (std::size_t p = 0; p < left.size(); ++p) left[p] = sim.particles.x[p] < 1.0;
+  // The contact time 2 L / c_L = 1 cm / 0.607 cm/us = 1.65 us; run to 3 us.
+  testing::advance(sim, 1);
+  while (sim.time < 3.0) testing::advance(sim, 1);
+  double p = 0, right_edge = -1e9, left_edge = 1e9;
+  const auto& ps = sim.particles;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    if (left[k]) p += ps.mass[k] * ps.u[k], right_edge = std::max(right_edge, ps.x[k] + ps.half_x[k]);
+    else left_edge = std::min(left_edge, ps.x[k] - ps.half_x[k]);
+  }
+  if (gap) *gap = left_edge - right_edge;
+  return p;
+}
+
+TEST(Contact, HeadOnBlocksReboundWithContactAndStickWithout) {
+  // Incoming momentum of the left block: m v = 7.85 * 0.5 * 0.0625 * 0.001.
+  const double incoming = 7.85 * 0.5 * 0.0625 * 0.001;
+  double gap = 0;
+  const double with = left_momentum(true, &gap);
+  const double without = left_momentum(false);
+  std::cout << "[ measured ] left block momentum / incoming: with contact " << with / incoming << " (gap " << gap
+            << " cm), one shared field " << without / incoming << "\n";
+  EXPECT_LT(with / incoming, -0.8);  // rebound (elastic theory: -1)
+  EXPECT_GT(gap, 0.001);             // they separated
+  EXPECT_GT(without / incoming, -0.5);  // stuck together: no clean rebound
+}
+
+TEST(Contact, RestartContinuesBitForBit) {
+  const fs::path base = fs::temp_directory_path() / ("inchm_contact_restart_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const auto scene = testing::scene_from_text(head_on(true));
+  RunOptions straight;
+  straight.out_dir = (base / "straight").string();
+  straight.quiet = true;
+  ASSERT_EQ(run_scene(scene, straight), 0);
+  RunOptions resumed = straight;
+  resumed.out_dir = (base / "resumed").string();
+  resumed.restart_file = (base / "straight" / "fields" / "snapshot_00001.h5").string();
+  ASSERT_EQ(run_scene(scene, resumed), 0);
+  const auto mid = io::read_snapshot(base / "straight" / "fields" / "snapshot_00001.h5");
+  EXPECT_LT(mid.attributes.numbers.at("ledger_contact_work"), 0.0);  // contact happened before the dump
+  const auto a = io::read_snapshot(base / "straight" / "fields" / "snapshot_00002.h5");
+  const auto b = io::read_snapshot(base / "resumed" / "fields" / "snapshot_00001.h5");
+  EXPECT_EQ(a.int_fields.at("velocity_field"), b.int_fields.at("velocity_field"));
+  for (const auto& [name, values] : a.real_fields) EXPECT_EQ(values, b.real_fields.at(name)) << name;
+  EXPECT_EQ(a.attributes.numbers.at("ledger_contact_heat"), b.attributes.numbers.at("ledger_contact_heat"));
+
+  // A dump of the same bodies without contact has no velocity field: refused.
+  RunOptions plain = straight;
+  plain.out_dir = (base / "plain").string();
+  ASSERT_EQ(run_scene(testing::scene_from_text(head_on(false)), plain), 0);
+  RunOptions bad = straight;
+  bad.out_dir = (base / "bad").string();
+  bad.restart_file = (base / "plain" / "fields" / "snapshot_00001.h5").string();
+  try {
+    run_scene(scene, bad);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("velocity_field"), std::string::npos) << e.what();
+  }
+  fs::remove_all(base);
+}
+
+TEST(Contact, NeedsTwoBodies) {
+  std::string one = head_on(true);
+  one = one.substr(0, one.rfind("[[bodies]]"));
+  EXPECT_THROW(testing::scene_from_text(one), InputError);
+}
+
+}  // namespace
+}  // namespace inchm
