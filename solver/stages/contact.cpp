@@ -4,11 +4,16 @@
 //
 // Scheme (after advance_nodes has given every field its v^{n+1/2}, dv = v^{n+1} - v^n and the
 // wall constraints):
-// - Normal of body f at node i: n_f = (G_f - sum_{c != f} G_c) / |...|, G_c = sum_{p in c} m_p
-//   grad S_ip with the gradient taken at the particle, i.e. minus the gradient of body c's mass
-//   density at the node: it points out of body c. The other bodies' G point out of them, i.e.
-//   towards f, so the difference is body f's outward interface normal, and for two bodies
-//   n_2 = -n_1 exactly. Components a wall or the axis holds at that node are left out.
+// - Interface normal at node i: the outward normal of the body with the most mass at the node,
+//   n = G_r / |G_r|, G_c = sum_{p in c} m_p grad S_ip with the gradient taken at the particle
+//   (minus the gradient of body c's mass density at the node: it points out of body c). That
+//   body sees n, the others -n; so for two bodies n_2 = -n_1 exactly. Why the heaviest: at a
+//   corner of one body that slides on the flat face of another, the corner's own gradient is
+//   diagonal and the difference of the two gradients is tilted; contact along a tilted normal
+//   pushes against the sliding ("ploughing"). Measured on verification/contact's sliding block
+//   (frictionless, 100 us): with the difference of the gradients the block lost 9.3 % of its
+//   velocity, with the heaviest body's normal 0.06 %. Components a wall or the axis holds at
+//   that node are left out.
 // - Centre-of-mass velocity at n+1: v_cm = sum_f m_f v_f^{n+1} / sum_f m_f. Body f approaches
 //   when (v_f^{n+1} - v_cm) . n_f > 0; then its normal relative velocity is removed,
 //   dv_f -= ((v_f - v_cm) . n_f) n_f, and with friction mu its tangential relative velocity is
@@ -52,8 +57,8 @@ void resolve_contact(Simulation& sim) {
   const std::size_t layer = g.layer_size();
   // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
   const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
-    double mass = 0.0, px = 0.0, py = 0.0, gx = 0.0, gy = 0.0;
-    int present = 0;
+    double mass = 0.0, px = 0.0, py = 0.0, heaviest = 0.0;
+    int present = 0, ref = 0;
     for (int f = 0; f < fields; ++f) {
       const std::size_t k = i + f * layer;
       g.contact_heat[k] = 0.0;
@@ -63,8 +68,7 @@ void resolve_contact(Simulation& sim) {
       mass += m;
       px += m * (g.velocity_x[k] + g.delta_x[k]);
       py += m * (g.velocity_y[k] + g.delta_y[k]);
-      gx += g.mass_gradient_x[k];
-      gy += g.mass_gradient_y[k];
+      if (m > heaviest) heaviest = m, ref = f;
     }
     if (present < 2) return;
     const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
@@ -79,8 +83,11 @@ void resolve_contact(Simulation& sim) {
       const double m = g.mass[k];
       if (!(m > 0.0)) continue;
       before += node_excess(g, k, dt);
-      double nx = held[0] ? 0.0 : 2.0 * g.mass_gradient_x[k] - gx;
-      double ny = held[1] ? 0.0 : 2.0 * g.mass_gradient_y[k] - gy;
+      // The interface normal is the heaviest body's outward normal (others see it reversed).
+      const std::size_t r = i + ref * layer;
+      const double sign = f == ref ? 1.0 : -1.0;
+      double nx = held[0] ? 0.0 : sign * g.mass_gradient_x[r];
+      double ny = held[1] ? 0.0 : sign * g.mass_gradient_y[r];
       const double len = std::hypot(nx, ny);
       if (!(len > 0.0)) continue;
       nx /= len, ny /= len;
