@@ -20,7 +20,10 @@ Tiers
 Reuse of finished run folders (report regeneration after the full tier has run once):
 with INCHM_TAYLOR_REUSE=1 a run whose folder under $INCHM_VV_OUT already holds an "ok"
 summary.json made with exactly this run's overrides is read instead of rerun; the test output
-says which. The binary revision is recorded either way (metric runs, README).
+says which. The binary revision is recorded either way (metric runs, README). With
+INCHM_TAYLOR_REUSE=only, full-tier runs without a finished folder are not started: the rows
+that exist are checked and gated, and a test that lacks rows ends as an expected failure that
+names them ("not run"), never as a pass.
 """
 
 from __future__ import annotations
@@ -108,7 +111,7 @@ _reused = {}     # name -> runs.Run read from an existing folder
 def _reusable(name, sets):
     """A finished folder of this run (INCHM_TAYLOR_REUSE=1): same overrides, status ok."""
     base = os.environ.get("INCHM_VV_OUT")
-    if os.environ.get("INCHM_TAYLOR_REUSE") != "1" or not base:
+    if os.environ.get("INCHM_TAYLOR_REUSE") not in ("1", "only") or not base:
         return None
     out = Path(base) / name
     try:
@@ -152,14 +155,21 @@ for _tier, _list in FRICTION_ROWS.items():
     for _m, _v in _list:
         for _var in ("", "friction0.1", "friction0.3"):
             declare(_m, _v, SENSITIVITY_CELL[_tier], _var, _tier)
+_not_run = set()  # full-tier runs left out under INCHM_TAYLOR_REUSE=only
 for _name, (_scene, _sets, _tier) in _declared.items():
     _run = _reusable(_name, _sets)
     if _run is not None:
         _reused[_name] = _run
+    elif _tier == "full" and os.environ.get("INCHM_TAYLOR_REUSE") == "only":
+        _not_run.add(_name)
     else:
         # 0.02 cm: ~1e5 particles, ~1.2e4 steps: 10-15 min on one loaded core.
         runs.register(_name, _scene, sets=_sets, tier=_tier,
                       timeout=900.0 if _tier == "quick" else 7200.0)
+
+
+def available(material, v0, cell, variant=""):
+    return run_name(material, v0, cell, variant) not in _not_run
 
 
 def get(material, v0, cell, variant=""):
@@ -333,23 +343,42 @@ def test_sensitivity_quick():
 def test_rows_full(material):
     """Every row at the paper's grid (0.02 cm, 4 particles per cell): the validation target
     |L / L_exp - 1| <= 1 %; a row that misses fails here (README says why)."""
-    ok = []
+    ok, missing = [], []
     for v0, _, _ in ROWS[material]:
+        if not available(material, v0, FULL_CELL):
+            missing.append(v0)
+            continue
         ok += check_row(material, v0, FULL_CELL, FULL_BOUND,
                         "the issue's validation target at the paper's resolution")
-    check_profiles(material, FULL_CELL)
+    for v0 in FIGURES[material]:
+        if available(material, v0, FULL_CELL):
+            prof = measure(material, v0, FULL_CELL)["profile"]
+            CASE.profile(f"shape_{tag(material, v0, FULL_CELL)}", prof[:, 0], prof[:, 1], None,
+                         "height above the wall [cm]", f"radius [cm], {material} {v0} km/s")
+    CASE.metric(f"rows_measured_full_{material}", len(ROWS[material]) - len(missing),
+                doc=f"rows at 0.02 cm measured (of {len(ROWS[material])})")
     assert all(ok)
+    if missing:
+        pytest.xfail(f"{material}: rows at v0 = {missing} km/s not run at 0.02 cm (INCHM_TAYLOR_REUSE=only)")
 
 
 @pytest.mark.full
 @pytest.mark.parametrize("material", list(ROWS))
 def test_grid_study_full(material):
+    lacking = [(v0, h) for v0, _, _ in ROWS[material] for h in FULL_LADDER if not available(material, v0, h)]
+    if lacking:
+        pytest.xfail(f"{material}: grid-study runs not run (INCHM_TAYLOR_REUSE=only): {lacking}")
     ok = [ladder(material, v0, FULL_LADDER, "full") for v0, _, _ in ROWS[material]]
     assert all(ok)
 
 
 @pytest.mark.full
 def test_sensitivity_full():
+    if _not_run:
+        cell = SENSITIVITY_CELL["full"]
+        lacking = [n for n in _not_run if f"_h{cell:g}" in n]
+        if lacking:
+            pytest.xfail(f"sensitivity runs not run (INCHM_TAYLOR_REUSE=only): {sorted(lacking)}")
     sensitivity("full")
 
 
