@@ -365,11 +365,12 @@ def test_rows_full(material):
 @pytest.mark.full
 @pytest.mark.parametrize("material", list(ROWS))
 def test_grid_study_full(material):
-    lacking = [(v0, h) for v0, _, _ in ROWS[material] for h in FULL_LADDER if not available(material, v0, h)]
-    if lacking:
-        pytest.xfail(f"{material}: grid-study runs not run (INCHM_TAYLOR_REUSE=only): {lacking}")
-    ok = [ladder(material, v0, FULL_LADDER, "full") for v0, _, _ in ROWS[material]]
+    done = [v0 for v0, _, _ in ROWS[material] if all(available(material, v0, h) for h in FULL_LADDER)]
+    lacking = [v0 for v0, _, _ in ROWS[material] if v0 not in done]
+    ok = [ladder(material, v0, FULL_LADDER, "full") for v0 in done]
     assert all(ok)
+    if lacking:
+        pytest.xfail(f"{material}: grid study of v0 = {lacking} km/s not run (INCHM_TAYLOR_REUSE=only)")
 
 
 @pytest.mark.full
