@@ -396,6 +396,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     eff << "]\n";
     io::write_text_atomically(out.dir() / "effective_scene.toml", eff.str());
   }
+  std::vector<double> stage_seconds(sim.plan.size(), 0.0);
   auto write_summary = [&](const std::string& status, const std::string& message, double wall, long steps_taken,
                            const Balance& bal) {
     const auto sums = conserved_sums(sim.particles, static_cast<int>(sim.materials.size()));
@@ -457,6 +458,14 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
           std::vector<std::string> names;
           for (const auto& s : sim.plan) names.push_back(s.name);
           return names;
+        }())
+        .add("stage_seconds", [&] {
+          // Wall seconds spent in each stage over this run (a profile the bench reads); the
+          // rest of wall_seconds is history rows, monitors and output.
+          io::JsonObject t;
+          for (std::size_t k = 0; k < sim.plan.size(); ++k)
+            t.add(sim.plan[k].name, k < stage_seconds.size() ? stage_seconds[k] : 0.0);
+          return t;
         }())
         .add("metrics", [&] {
           io::JsonObject metrics;
@@ -524,7 +533,11 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
       const double target = next_output < times.size() ? times[next_output] : end_time;
       if (sim.time + dt > target - tiny) dt = target - sim.time;
       sim.dt = dt;
-      for (const Stage& stage : sim.plan) stage.run(sim);
+      for (std::size_t k = 0; k < sim.plan.size(); ++k) {
+        const double t0 = omp_get_wtime();
+        sim.plan[k].run(sim);
+        stage_seconds[k] += omp_get_wtime() - t0;
+      }
       sim.time = (std::abs(sim.time + dt - target) <= tiny) ? target : sim.time + dt;
       ++sim.step;
 

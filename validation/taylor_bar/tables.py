@@ -77,15 +77,22 @@ def tables(results: Path) -> str:
                 "|---|---:|---:|---:|---:|", *gci_rows, ""]
     sens = []
     for k in sorted(metrics):
-        m = re.match(r"sensitivity_cm_(\w+)_h([0-9.]+)_(plain|altgroove|friction[0-9.]+)$", k)
+        m = re.match(r"sensitivity_cm_(\w+)_h([0-9.]+)_(plain|altgroove|friction[0-9.]+|stick)$", k)
         if m:
             base = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}")
             L = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}_{m.group(3)}")
             sens.append(f"| {m.group(1)} | {m.group(2)} | {m.group(3)} | {L:.4f} | {base:.4f} | "
                         f"{metrics[k]['value']:+.4f} |")
     if sens:
-        out += ["| row | cell cm | variant | L cm | L default grooves cm | difference cm |",
+        out += ["| row | cell cm | variant | L cm | L default scene cm | difference cm |",
                 "|---|---:|---|---:|---:|---:|", *sens, ""]
+    within = []
+    for k in sorted(metrics):
+        m = re.match(r"rows_within_1pct_(\w+)_h([0-9.]+)$", k)
+        if m:
+            within.append(f"| {m.group(1)} | {m.group(2)} | {metrics[k]['value']:.0f} |")
+    if within:
+        out += ["| wall condition | cell cm | rows within 1 % of experiment |", "|---|---:|---:|", *within, ""]
     return "\n".join(out)
 
 

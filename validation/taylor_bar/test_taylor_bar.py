@@ -63,14 +63,19 @@ SENSITIVITY_ROWS = {"quick": (("steel", 0.120), ("copper", 0.205)),
 # Alternative groove placement (stated in README): the default mirrored, i.e. the grooves
 # nearer the impact end, first groove's near edge 0.5 cm from the impact face, then a 0.5 cm
 # land: grooves over 0.5-1.0 cm and 1.5-2.0 cm from the wall (inside the plastic zone).
-# Wall friction (the spec's default and our scenes: free slip; the paper does not say): Coulomb
-# coefficients 0.1 and 0.3 on the rows that miss most, to show how much the wall condition can
-# move them. A sensitivity, never used to tune a row.
-FRICTION_ROWS = {"quick": (("steel", 0.310),), "full": (("steel", 0.310), ("copper", 0.250))}
+# Wall friction (the spec's default and our scenes: free slip; the paper says only "rigid wall"):
+# Coulomb coefficients 0.1 and 0.3 and a sticking wall (mu = 10: the Coulomb limit never binds
+# there; mu = 100 moved steel 0.310 at 0.1 cm by 3e-4 cm), to show how much the wall condition
+# moves each row. The quick tier runs every row, so the report shows whether any one wall
+# condition meets 1 % on all of them. A study of the boundary condition, never used to tune a row.
+FRICTION_ROWS = {"quick": tuple((m, v) for m, rows in ROWS.items() for v, _, _ in rows),
+                 "full": (("steel", 0.310), ("copper", 0.250))}
+FRICTION_VARIANTS = ("friction0.1", "friction0.3", "stick")
 VARIANTS = {
     "": [],
     "friction0.1": ["boundaries.x_min_friction=0.1"],
     "friction0.3": ["boundaries.x_min_friction=0.3"],
+    "stick": ["boundaries.x_min_friction=10"],
     "plain": ["bodies.0.shape.subtract=[]"],
     "altgroove": ["bodies.0.shape.subtract.0.x_min=0.5", "bodies.0.shape.subtract.0.x_max=1.0",
                   "bodies.0.shape.subtract.1.x_min=1.5", "bodies.0.shape.subtract.1.x_max=2.0"],
@@ -153,7 +158,7 @@ for _tier, _list in SENSITIVITY_ROWS.items():
             declare(_m, _v, SENSITIVITY_CELL[_tier], _var, _tier)
 for _tier, _list in FRICTION_ROWS.items():
     for _m, _v in _list:
-        for _var in ("", "friction0.1", "friction0.3"):
+        for _var in ("",) + FRICTION_VARIANTS:
             declare(_m, _v, SENSITIVITY_CELL[_tier], _var, _tier)
 _not_run = set()  # full-tier runs left out under INCHM_TAYLOR_REUSE=only
 for _name, (_scene, _sets, _tier) in _declared.items():
@@ -316,7 +321,7 @@ def sensitivity(tier):
     friction beside free slip, on the same grid."""
     cell = SENSITIVITY_CELL[tier]
     cases = [(m, v, var) for m, v in SENSITIVITY_ROWS[tier] for var in ("plain", "altgroove")]
-    cases += [(m, v, var) for m, v in FRICTION_ROWS[tier] for var in ("friction0.1", "friction0.3")]
+    cases += [(m, v, var) for m, v in FRICTION_ROWS[tier] for var in FRICTION_VARIANTS]
     for material, v0, variant in cases:
         base = measure(material, v0, cell)["length"]
         exp, _ = experiment(material, v0)
@@ -335,6 +340,47 @@ def sensitivity(tier):
 @pytest.mark.quick
 def test_sensitivity_quick():
     sensitivity("quick")
+
+
+def wall_condition_study(tier):
+    """Every FRICTION_ROWS row under each wall condition: friction opposes the radial flow of the
+    impact face, so the final length may not fall and the face radius may not grow as the
+    coefficient rises (gated per row, with a 1e-4 cm / 1e-3 cm allowance for the ringing
+    average); and per wall condition, how many rows land within FULL_BOUND of the experiment
+    (a finding on this grid, reported, not gated)."""
+    cell = SENSITIVITY_CELL[tier]
+    ok = []
+    within = {var: 0 for var in ("",) + FRICTION_VARIANTS}
+    for material, v0 in FRICTION_ROWS[tier]:
+        exp, _ = experiment(material, v0)
+        res = [measure(material, v0, cell, var) for var in ("",) + FRICTION_VARIANTS]
+        lengths = [r["length"] for r in res]
+        faces = [r["monitor"]["final_face_radius_cm"] for r in res]
+        for var, L in zip(within, lengths):
+            within[var] += abs(L / exp - 1) <= FULL_BOUND
+        t = tag(material, v0, cell)
+        print(f"taylor wall condition {t}: L free slip / mu 0.1 / mu 0.3 / stick "
+              f"{' / '.join('%.4f' % L for L in lengths)} cm "
+              f"({' / '.join('%+.2f' % (100 * (L / exp - 1)) for L in lengths)} % vs {exp}), face radius "
+              f"{' / '.join('%.3f' % f for f in faces)} cm")
+        ok.append(CASE.gate(f"{t}: length does not fall with wall friction",
+                            min(b - a for a, b in zip(lengths, lengths[1:])), ">=", -1e-4,
+                            "min over steps free slip -> 0.1 -> 0.3 -> stick of L(next) - L [cm]"))
+        ok.append(CASE.gate(f"{t}: face radius does not grow with wall friction",
+                            max(b - a for a, b in zip(faces, faces[1:])), "<=", 1e-3,
+                            "max over the same steps of R_face(next) - R_face [cm]"))
+    for var, n in within.items():
+        CASE.metric(f"rows_within_1pct_{var or 'freeslip'}_h{cell:g}", n,
+                    doc=f"rows (of {len(FRICTION_ROWS[tier])}) with |L / L_exp - 1| <= 1 % at cell {cell} cm, "
+                        f"wall {var or 'free slip'}")
+    print("taylor wall condition: rows within 1 %: " +
+          ", ".join(f"{var or 'free slip'} {n}/{len(FRICTION_ROWS[tier])}" for var, n in within.items()))
+    return ok
+
+
+@pytest.mark.quick
+def test_wall_condition_quick():
+    assert all(wall_condition_study("quick"))
 
 
 # -- full tier ----------------------------------------------------------------------------------
@@ -381,6 +427,15 @@ def test_sensitivity_full():
         if lacking:
             pytest.xfail(f"sensitivity runs not run (INCHM_TAYLOR_REUSE=only): {sorted(lacking)}")
     sensitivity("full")
+
+
+@pytest.mark.full
+def test_wall_condition_full():
+    cell = SENSITIVITY_CELL["full"]
+    lacking = [n for n in _not_run if f"_h{cell:g}" in n]
+    if lacking:
+        pytest.xfail(f"wall-condition runs not run (INCHM_TAYLOR_REUSE=only): {sorted(lacking)}")
+    assert all(wall_condition_study("full"))
 
 
 def test_baseline():
