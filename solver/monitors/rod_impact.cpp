@@ -22,8 +22,9 @@
 ///   turning point of largest elastic compression, so a window shorter than a period averages
 ///   the compressed phase only and reports the rod too short (measured on the steel Taylor
 ///   bar: ~0.1 % of L with a 20 us window). The period is read off the momentum towards the
-///   wall, which crosses zero at arrest: the window ends once it has risen above 1 % of its
-///   initial value and fallen back to <= 0. A rod that left the wall keeps averaging_time.
+///   wall, which crosses zero at arrest: the window ends once it has risen above a quarter of
+///   the largest momentum away from the wall seen in the window and fallen back to <= 0. A rod
+///   that left the wall keeps averaging_time.
 /// - peak plastic strain: the largest equivalent plastic strain of the rod's particles at the
 ///   end (it only grows, so the end value is the peak over the run) and where it sits, and the
 ///   same when the stop criterion was met (the end value also holds what the ringing adds,
@@ -139,9 +140,14 @@ class RodImpact final : public Monitor {
       window_radius_ += dt * s.face_radius;
       window_min_ = std::min(window_min_, s.length);
       window_max_ = std::max(window_max_, s.length);
-      // One period: the momentum goes positive (beyond a 1 % hysteresis against jitter at
-      // the crossing) and back to <= 0.
-      if (s.momentum_to_wall > 0.01 * std::abs(initial_momentum_)) rebounded_ = true;
+      // One period: the momentum goes positive and back to <= 0. The hysteresis against
+      // jitter at the crossing scales with the ringing itself: a quarter of the largest
+      // momentum away from the wall seen in the window (1e-4 of the initial momentum at
+      // least). A fixed 1 % of the initial momentum was more than a slow, heavily deformed
+      // rod rings with (copper 0.250 km/s at 0.02 cm never closed its window).
+      ringing_amplitude_ = std::max(ringing_amplitude_, -s.momentum_to_wall);
+      const double hysteresis = std::max(0.25 * ringing_amplitude_, 1e-4 * std::abs(initial_momentum_));
+      if (s.momentum_to_wall > hysteresis) rebounded_ = true;
       if (rebounded_ && s.momentum_to_wall <= 0) period_done_ = true;
     }
     rows_.push_back({t, s.length, s.face_radius, s.momentum_to_wall, s.kinetic});
@@ -277,6 +283,7 @@ class RodImpact final : public Monitor {
   double rest_fraction_ = 0.01, averaging_time_ = 0, face_band_ = 0;
   double initial_length_ = 0, initial_kinetic_ = 0, initial_momentum_ = 0;
   bool ringing_period_ = false, left_wall_ = false, rebounded_ = false, period_done_ = false;
+  double ringing_amplitude_ = 0;  ///< largest momentum away from the wall in the window
   double arrest_time_ = -1, stop_time_ = -1, window_start_ = -1, last_time_ = 0;
   double length_at_stop_ = 0, radius_at_stop_ = 0, peak_face_radius_ = 0;
   double window_time_ = 0, window_length_ = 0, window_radius_ = 0, window_min_ = 0, window_max_ = 0;

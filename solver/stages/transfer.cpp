@@ -10,6 +10,66 @@
 #include "stages/stencil.hpp"
 
 namespace inchm {
+namespace {
+
+/// A fixed side (wall, symmetry plane, axis) at the grid's edge: the nodes behind it hold no
+/// material, yet a particle next to it reaches them with the tail of its domain, often by
+/// round-off alone (its edge sits on the face). Such a ghost node gets a mass ~ t^2 and a force
+/// ~ t for an overlap t, so f / m ~ 1 / t, and its share of the particle's gradient stays finite
+/// as t -> 0 yet vanishes at t = 0: round-off switched it on and off (measured in
+/// verification/elastic_mms, and the cause of the plastic-strain spike of the Taylor bar's
+/// corner particle). The weights and gradients of nodes behind the face are therefore added to
+/// the node on the face: sum S = 1 and sum dS = 0 are kept, the answer is continuous in t, and
+/// the ghost nodes never carry mass. Pistons (a moving face) are not folded.
+struct FoldSides {
+  bool low = false, high = false;
+  int last = 0;  ///< index of the node on the high face
+};
+
+inline void fold_onto_faces(const FoldSides& f, int& first, int& count, std::array<double, kMaxNodes1d>& w,
+                            std::array<double, kMaxNodes1d>& dw, std::array<double, kMaxNodes1d>* wa) {
+  if (f.low && first < 0 && first + count > 0) {
+    const int drop = -first;  // entries 0..drop-1 lie behind the low face
+    for (int k = 0; k < drop; ++k) {
+      w[drop] += w[k];
+      dw[drop] += dw[k];
+      if (wa) (*wa)[drop] += (*wa)[k];
+    }
+    for (int k = 0; k < kMaxNodes1d; ++k) {
+      const bool in = k + drop < count;
+      w[k] = in ? w[k + drop] : 0.0;
+      dw[k] = in ? dw[k + drop] : 0.0;
+      if (wa) (*wa)[k] = in ? (*wa)[k + drop] : 0.0;
+    }
+    first = 0;
+    count -= drop;
+  }
+  if (f.high && first + count - 1 > f.last && f.last >= first) {
+    const int keep = f.last - first + 1;  // entries keep..count-1 lie behind the high face
+    for (int k = keep; k < count; ++k) {
+      w[keep - 1] += w[k];
+      dw[keep - 1] += dw[k];
+      if (wa) (*wa)[keep - 1] += (*wa)[k];
+      w[k] = dw[k] = 0.0;
+      if (wa) (*wa)[k] = 0.0;
+    }
+    count = keep;
+  }
+}
+
+FoldSides fold_sides(const Simulation& sim, int axis) {
+  auto fixed = [&](int side) {
+    const auto k = sim.boundaries[side].kind;
+    return k == scene::BoundaryKind::Wall || k == scene::BoundaryKind::Symmetry || k == scene::BoundaryKind::Axis;
+  };
+  FoldSides f;
+  f.low = fixed(2 * axis);
+  f.high = fixed(2 * axis + 1);
+  f.last = axis == 0 ? sim.grid.cells_x() : sim.grid.cells_y();
+  return f;
+}
+
+}  // namespace
 
 void locate_particles(Simulation& sim) {
   auto& ps = sim.particles;
@@ -25,6 +85,9 @@ void locate_particles(Simulation& sim) {
   // field * rows to the first row makes grid.index() land there (grid.hpp).
   const bool fields = ps.has_fields;
   const int rows = g.rows();
+  // Solids only (their free and walled surfaces carry stress); gas scenes keep their bits.
+  const FoldSides fold_x = exact_edges ? fold_sides(sim, 0) : FoldSides{};
+  const FoldSides fold_y = exact_edges ? fold_sides(sim, 1) : FoldSides{};
   long outside = -1;
 #pragma omp parallel for schedule(static) reduction(max : outside)
   for (std::size_t p = 0; p < n; ++p) {
@@ -32,10 +95,11 @@ void locate_particles(Simulation& sim) {
     int first = 0;
     const std::size_t o = p * kMaxNodes1d;
     int count = shape_weights_1d(kind, ps.x[p], ps.half_x[p], g.x_min(), g.h(), first, w, dw, exact_edges);
-    sc.first_i[p] = first;
-    sc.count_i[p] = static_cast<std::uint8_t>(count);
     // The stencil fast path reads 3 nodes even when count is 2.
     const bool bad_x = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_x() + Grid::kGhost;
+    fold_onto_faces(fold_x, first, count, w, dw, nullptr);
+    sc.first_i[p] = first;
+    sc.count_i[p] = static_cast<std::uint8_t>(count);
     for (int k = 0; k < kMaxNodes1d; ++k) sc.wx[o + k] = w[k], sc.dwx[o + k] = dw[k];
     std::array<double, kMaxNodes1d> wa;
     if (sim.geometry.axisymmetric() && kind == ShapeKind::Gimp) {  // volume-averaged radial weights
@@ -44,10 +108,11 @@ void locate_particles(Simulation& sim) {
       count = shape_weights_1d(kind, ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw, exact_edges);
       wa = w;
     }
+    const bool bad_y = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_y() + Grid::kGhost;
+    fold_onto_faces(fold_y, first, count, w, dw, &wa);
     for (int k = 0; k < kMaxNodes1d; ++k) sc.wy_area[o + k] = wa[k];
     sc.first_j[p] = fields ? first + ps.field[p] * rows : first;
     sc.count_j[p] = static_cast<std::uint8_t>(count);
-    const bool bad_y = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_y() + Grid::kGhost;
     for (int k = 0; k < kMaxNodes1d; ++k) sc.wy[o + k] = w[k], sc.dwy[o + k] = dw[k];
     if (bad_x || bad_y || !std::isfinite(ps.x[p]) || !std::isfinite(ps.y[p])) outside = std::max(outside, static_cast<long>(p));
   }

@@ -152,7 +152,12 @@ TEST(StrengthStages, TimeStepSeesTheLongitudinalElasticSpeed) {
 }
 
 TEST(StrengthStages, RigidSpinOfAPrestressedBodyKeepsItsInvariants) {
-  const auto scene = testing::scene_from_text(solid_box("planar"), {"bodies.0.perturbation=0.2"});
+  // Outflow sides: the perturbed domains reach past the box, and a wall would fold the weights
+  // of the nodes behind it onto its own (locate_particles), which a rigid rotation imposed on
+  // every node, across the walls, does not respect. The rotation is the subject here.
+  const auto scene = testing::scene_from_text(
+      solid_box("planar"), {"bodies.0.perturbation=0.2", "boundaries.x_min=\"outflow\"", "boundaries.x_max=\"outflow\"",
+                            "boundaries.y_min=\"outflow\"", "boundaries.y_max=\"outflow\""});
   Simulation sim(scene);
   seed_particles(sim);
   auto& ps = sim.particles;

@@ -3,15 +3,16 @@ on two standing elastic modes (one P, one S) in the unit box with free-slip wall
 
 See README.md for the solution, why it is exact, what is measured and where the claim stops.
 Gates (the issue's): observed order >= 1.8 on the two finest pairs for the node velocity and
-the node stress, L1 and L2 in both tiers, Linf in the quick tier (and for the node velocity in
-the full tier), viscosity off, quarter-point layout, small amplitude; energy conserved to 1e-12
-in every run; the amplitude dependence of the scaled answer below 5 % of the discretisation
-error; the time-centred predictor (pressure and deviator) cuts the time error at least tenfold
-against the first-order variant. Strict xfails (solver findings, README): the answer is not
-continuous in the amplitude (round-off decides whether a wall particle's domain touches a ghost
-node); the node stress Linf order 128 -> 256 (0.81, that wall effect); the time order at a
-fixed grid (below 2). Reported, not gated to pass: particle velocity and stress, cell
-aggregates, all nodes including walls, the default viscosity, particles crossing cells.
+the node stress, L1, L2 and Linf in both tiers, viscosity off, quarter-point layout, small
+amplitude; energy conserved to 1e-12 in every run; the amplitude dependence of the scaled
+answer below 5 % of the discretisation error; the answer continuous in the amplitude; the
+time-centred predictor (pressure and deviator) cuts the time error at least tenfold against
+the first-order variant. The continuity and the full-tier node stress Linf order (0.81 at
+128 -> 256) failed until ghost nodes behind a wall kept their tangential velocity (round-off
+decided whether a wall particle's domain touched one); both hold now. Strict xfail (solver
+finding, README): the time order at a fixed grid (below 2). Reported, not gated to pass:
+particle velocity and stress, cell aggregates, all nodes including walls, the default
+viscosity, particles crossing cells.
 
 The runs start from an initial-state file (the modes' velocity on the quarter-point layout,
 written by modes.py) with --initial-state, so they are run here in order, one at a time, and
@@ -151,32 +152,16 @@ def test_node_velocity_and_stress_orders(tier):
     ok = True
     for field in GATED_FIELDS:
         for norm in em.NORMS:
-            if (field, norm, tier) in LINF_XFAIL:
-                continue  # test_node_stress_linf_full_tier (strict xfail)
             for o, n in zip(found[(field, norm)][-2:], ladder[-2:]):
                 ok &= CASE.gate(f"{field} {norm} order {n // 2}->{n} ({tier})", o, ">=", ORDER_GATE,
                                 "issue 4 (aim 1.95); measured 1.90-2.00 (README)")
     assert ok, "elastic MMS order gates failed (see the printed orders)"
 
 
-LINF_XFAIL = {("node_stress", "Linf", "full")}
-LINF_REASON = (
-    "node stress Linf order 128 -> 256 is 0.81 (errors 2.14e-3, 1.22e-3; 2.00 on 64 -> 128; L1 and "
-    "L2 2.00): the maximum sits on the first node row next to a wall, under one wall-row particle "
-    "whose stress error is 11x its row's median (1.06e-2), the round-off-triggered wall effect of "
-    "test_answer_is_continuous_in_the_amplitude; four or more nodes from the walls the Linf order "
-    "is 1.98")
-
-
-@pytest.mark.full
-@pytest.mark.xfail(strict=True, reason=LINF_REASON)
-def test_node_stress_linf_full_tier():
-    found, _ = _ladder(LADDER["full"], "full")
-    orders = found[("node_stress", "Linf")][-2:]
-    for o, n in zip(orders, LADDER["full"][-2:]):
-        CASE.metric(f"node_stress Linf order {n // 2}->{n} (full) [xfail]", o,
-                    doc=f"gate >= {ORDER_GATE} not met: expected failure")
-    assert min(orders) >= ORDER_GATE, LINF_REASON
+# The node stress Linf order 128 -> 256 (full tier) was 0.81 before the ghost-node fix (see
+# test_answer_is_continuous_in_the_amplitude; the maximum sat under one wall-row particle whose
+# stress error was 11x its row's median); after it 2.00 (errors 2.127e-3, 5.321e-4), so every
+# norm is gated in both tiers.
 
 
 def test_particle_fields_reported():
@@ -224,14 +209,14 @@ def test_amplitude_dependence_is_small(cells):
     assert ok
 
 
-WALL_DEFECT = (
-    "the answer is not continuous in the amplitude: A = 1e-6 and A (1 + 1e-6) differ by 4.4e-4 "
-    "(node velocity) and 6.9e-4 (node stress) at 16 cells. The domains of the particles next to "
-    "a wall keep their edge on the wall to round-off (their position and domain updates cancel "
-    "exactly), so round-off decides whether an edge pokes beyond it; a ghost node then gets a "
-    "mass ~ poke^2 and a tangential force ~ poke (sigma_xy), an increment ~ 1/poke and a finite "
-    "share of the particle's shear rate. With the domains 1e-12 inside the walls the "
-    "difference is 5e-11 (test_wall_effect_goes_with_domains_inside_the_walls)")
+# Fixed (solver/stages/nodes.cpp, ghost nodes behind a wall keep their tangential velocity):
+# before, A = 1e-6 and A (1 + 1e-6) differed by 4.4e-4 (node velocity) and 6.9e-4 (node stress)
+# at 16 cells. The domains of the particles next to a wall keep their edge on the wall to
+# round-off, so round-off decided whether an edge poked beyond it; the ghost node behind the wall
+# then got a mass ~ poke^2 and a tangential force ~ poke (sigma_xy), an increment ~ 1/poke and a
+# finite share of the particle's shear rate. Now 4.9e-11 / 1.6e-10, the same as with every domain
+# 1e-12 inside the walls (test_wall_effect_goes_with_domains_inside_the_walls).
+CONTINUITY_BOUND = 1e-8
 
 
 def _continuity(shrink):
@@ -247,17 +232,21 @@ def _continuity(shrink):
     return d
 
 
-@pytest.mark.xfail(strict=True, reason=WALL_DEFECT)
 def test_answer_is_continuous_in_the_amplitude():
+    """A linear scheme answers A (1 + 1e-6) with the same scaled fields to ~1e-10; the wall
+    round-off switch (fixed, above) broke this by 4e-4."""
     d = _continuity(0.0)
-    # A linear scheme answers A (1 + 1e-6) with the same scaled fields to ~1e-10.
-    assert all(d[f]["L1"] <= 1e-8 for f in GATED_FIELDS), WALL_DEFECT
+    ok = [CASE.gate(f"continuity in A, {f}", d[f]["L1"], "<=", CONTINUITY_BOUND,
+                    "A vs A (1 + 1e-6), 16 cells; measured 4.9e-11 (velocity), 1.6e-10 (stress); "
+                    "4.4e-4 / 6.9e-4 before the ghost-node fix")
+          for f in GATED_FIELDS]
+    assert all(ok), d
 
 
 def test_wall_effect_goes_with_domains_inside_the_walls():
-    """The diagnosis of the strict xfail above: the same pair of runs with every particle
-    domain (and volume) shrunk by 1e-12, so that the domains next to the walls stay inside
-    them, differ by round-off only (measured 5e-11 velocity, 1.6e-10 stress)."""
+    """The cross-check of the fix above: the same pair of runs with every particle domain (and
+    volume) shrunk by 1e-12, so that the domains next to the walls stay inside them, differ by
+    round-off only (measured 5e-11 velocity, 1.6e-10 stress), as the unshrunk pair now does."""
     d = _continuity(1e-12)
     ok = [CASE.gate(f"continuity in A with domains inside the walls, {f}", d[f]["L1"], "<=", 1e-8,
                     "A vs A (1 + 1e-6), 16 cells; measured 5e-11 (velocity), 1.6e-10 (stress)")
@@ -296,13 +285,12 @@ def _time_errors(tier, sets=()):
 
 
 TIME_ORDER_REASON = (
-    "time order at a fixed grid below 2 (16 cells, cfl 0.8->0.4->0.2->0.1: node velocity 1.30, "
-    "1.19, 1.35; node stress 0.84, 0.86, 1.25). Two parts (README): the run-to-run floor of the "
-    "wall effect (test_answer_is_continuous_in_the_amplitude), comparable with the time "
-    "differences below cfl 0.4; and, with that floor removed (domains inside the walls), still "
-    "1.47, 1.25, 1.19 / 1.64, 0.85, 0.92 at 16 cells and 1.72, 1.52, 1.34 / 2.13, 1.13, 0.86 at "
-    "32: a low-order time error that shrinks with h faster than dt^2 does (so the fixed-cfl "
-    "ladder stays second order; at cfl 0.4 the time difference is 2-11 % of the space error at 16 and 64 cells)")
+    "time order at a fixed grid below 2 (16 cells, cfl 0.8->0.4->0.2->0.1: node velocity 1.47, "
+    "1.25, 1.19; node stress 1.64, 0.85, 0.92; at 32 cells, measured with the domains inside the "
+    "walls, 1.72, 1.52, 1.34 / 2.13, 1.13, 0.86): a low-order time error that shrinks with h "
+    "faster than dt^2 does (so the fixed-cfl ladder stays second order; at cfl 0.4 the time "
+    "difference is 2-11 % of the space error at 16 and 64 cells). Before the ghost-node fix a "
+    "run-to-run floor of the wall effect came on top (16 cells: 1.30, 1.19, 1.35 / 0.84, 0.86, 1.25)")
 
 
 @pytest.mark.parametrize("tier", [pytest.param("quick", marks=[pytest.mark.quick,
