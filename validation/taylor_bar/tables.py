@@ -81,6 +81,8 @@ def tables(results: Path) -> str:
         if m:
             base = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}")
             L = value(metrics, f"final_length_{m.group(1)}_h{m.group(2)}_{m.group(3)}")
+            if base is None:  # a full-tier ladder grid records no length of its own
+                base = L - metrics[k]["value"]
             sens.append(f"| {m.group(1)} | {m.group(2)} | {m.group(3)} | {L:.4f} | {base:.4f} | "
                         f"{metrics[k]['value']:+.4f} |")
     if sens:
@@ -88,7 +90,7 @@ def tables(results: Path) -> str:
                 "|---|---:|---|---:|---:|---:|", *sens, ""]
     within = []
     for k in sorted(metrics):
-        m = re.match(r"rows_within_1pct_(\w+)_h([0-9.]+)$", k)
+        m = re.match(r"rows_within_1pct_(.+)_h([0-9.]+)$", k)
         if m:
             within.append(f"| {m.group(1)} | {m.group(2)} | {metrics[k]['value']:.0f} |")
     if within:
