@@ -460,11 +460,10 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
           return names;
         }())
         .add("stage_seconds", [&] {
-          // Wall seconds spent in each stage over this run (a profile the bench reads); the
-          // rest of wall_seconds is history rows, monitors and output.
+          // Wall seconds spent in each stage over this run (a profile); the rest of
+          // wall_seconds is history rows, monitors and output.
           io::JsonObject t;
-          for (std::size_t k = 0; k < sim.plan.size(); ++k)
-            t.add(sim.plan[k].name, k < stage_seconds.size() ? stage_seconds[k] : 0.0);
+          for (std::size_t k = 0; k < sim.plan.size(); ++k) t.add(sim.plan[k].name, stage_seconds[k]);
           return t;
         }())
         .add("metrics", [&] {

@@ -8,8 +8,8 @@ amplitude; energy conserved to 1e-12 in every run; the amplitude dependence of t
 answer below 5 % of the discretisation error; the answer continuous in the amplitude; the
 time-centred predictor (pressure and deviator) cuts the time error at least tenfold against
 the first-order variant. The continuity and the full-tier node stress Linf order (0.81 at
-128 -> 256) failed until ghost nodes behind a wall kept their tangential velocity (round-off
-decided whether a wall particle's domain touched one); both hold now. Strict xfail (solver
+128 -> 256) failed until the weights on ghost nodes behind a wall were folded onto the wall
+node (round-off decided whether a wall particle's domain touched one); both hold now. Strict xfail (solver
 finding, README): the time order at a fixed grid (below 2). Reported, not gated to pass:
 particle velocity and stress, cell aggregates, all nodes including walls, the default
 viscosity, particles crossing cells.
@@ -209,7 +209,8 @@ def test_amplitude_dependence_is_small(cells):
     assert ok
 
 
-# Fixed (solver/stages/nodes.cpp, ghost nodes behind a wall keep their tangential velocity):
+# Fixed (solver/stages/transfer.cpp, fold_onto_faces: a particle's weights on nodes behind a
+# fixed side are added to the node on the face):
 # before, A = 1e-6 and A (1 + 1e-6) differed by 4.4e-4 (node velocity) and 6.9e-4 (node stress)
 # at 16 cells. The domains of the particles next to a wall keep their edge on the wall to
 # round-off, so round-off decided whether an edge poked beyond it; the ghost node behind the wall
