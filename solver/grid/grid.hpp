@@ -13,6 +13,7 @@
 /// into the stencil's first row), so every stage that scatters or gathers works per field
 /// unchanged, and every node loop over node_count() covers all layers.
 
+#include <cstdint>
 #include <cstddef>
 #include <vector>
 
@@ -70,6 +71,10 @@ class Grid {
   std::vector<double> mass_gradient_x;  ///< sum_p m_p dS_ip/dx per field: the body's interface normal [g/cm]
   std::vector<double> mass_gradient_y;
   std::vector<double> contact_heat;     ///< specific energy the contact gives the particles at this node [cm^2/us^2]
+  std::vector<double> contact_normal_x;  ///< per node (one layer): the heaviest body's unit outward normal, 0 off contact
+  std::vector<double> contact_normal_y;
+  std::vector<std::int32_t> contact_ref;  ///< per node (one layer): the field whose normal that is
+  std::vector<double> contact_front;    ///< per field: max over its particles at the node of the domain's reach along its normal [cm]
 
  private:
   double x_min_ = 0, y_min_ = 0, h_ = 1;

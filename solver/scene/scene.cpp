@@ -398,8 +398,13 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     if (!ct->is_table()) throw InputError(where_of(*ct, file), "'contact' must be a table [contact]");
     s.contact = read_block(*ct->as_table(), specs::contact(), file, "contact");
     if (s.contact->real("friction") < 0.0) s.contact->fail("friction", "must be >= 0");
+    if (!(s.contact->real("gap_tolerance") >= 0.0 && s.contact->real("gap_tolerance") <= 1.0))
+      s.contact->fail("gap_tolerance", "must be between 0 and 1 (cells)");
     if (s.bodies.size() < 2)
       throw InputError(where_of(*ct, file), "[contact] needs at least two bodies (each body gets its own velocity field)");
+    if (s.bodies.size() > 64)
+      throw InputError(where_of(*ct, file), "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +
+                                                std::to_string(s.bodies.size()));
   }
 
   // Monitors (optional): [[monitors]] tables, each with its type's keys.

@@ -206,6 +206,13 @@ const BlockSpec& contact() {
       {q("friction", "0", units::dimensionless(),
          "Coulomb coefficient between bodies (0 = free slip): the tangential velocity change is at most "
          "friction * the normal one"),
+       b("gap_check", "true",
+         "act only where the bodies' particle domains touch or will touch within the step (the gap along the "
+         "normal, from the particles at the node); false: wherever two bodies reach one node, i.e. up to about "
+         "a cell apart"),
+       q("gap_tolerance", "0.01", units::dimensionless(),
+         "with gap_check: a gap below this many cells counts as touching (1e-2 keeps a pressed contact from "
+         "flickering; approaching bodies meet that much early)"),
        c("heat", "\"internal\"", {"internal", "ledger"},
          "internal: the kinetic energy the contact removes is given to the particles at the contact nodes as "
          "internal energy (total energy conserved); ledger: booked as contact_work instead")}};

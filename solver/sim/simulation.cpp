@@ -44,6 +44,8 @@ Simulation::Simulation(const scene::Scene& scene)
   if (scene.contact) {
     settings.contact = true;
     settings.contact_friction = scene.contact->real("friction");
+    settings.contact_gap_check = scene.contact->flag("gap_check");
+    settings.contact_gap_tolerance = scene.contact->real("gap_tolerance");
     settings.contact_heat_to_internal = scene.contact->text("heat") == "internal";
     particles.has_fields = true;
   }

@@ -42,6 +42,8 @@ struct SchemeSettings {
   double max_volume_change = 0.2;    ///< dt |div v| bound
   bool contact = false;              ///< [contact]: one velocity field per body
   double contact_friction = 0;       ///< Coulomb coefficient between bodies
+  bool contact_gap_check = true;        ///< contact only where particle domains touch (else: shared nodes)
+  double contact_gap_tolerance = 0.01;  ///< gap [cells] below which domains count as touching
   bool contact_heat_to_internal = true;  ///< contact's kinetic-energy loss -> particles' E (else ledger)
 };
 

@@ -41,8 +41,11 @@ StepPlan build_step_plan(const Simulation& sim) {
   plan.push_back({"advance_nodes", "v_i^{n+1/2}, v_i^{n+1}; walls, axis, pistons; boundary work", &advance_nodes});
   if (contact)
     plan.push_back({"resolve_contact",
-                    "bodies sharing a node: approaching normal velocities equalised along the mass-gradient normal "
-                    "(momentum-conserving), Coulomb friction; bodies separate freely",
+                    std::string(sim.settings.contact_gap_check
+                                    ? "bodies whose particle domains touch at a node (gap check): "
+                                    : "bodies sharing a node: ") +
+                        "approaching normal velocities equalised along the mass-gradient normal "
+                        "(momentum-conserving), Coulomb friction; bodies separate freely",
                     &resolve_contact});
   if (sim.body_force)
     plan.push_back({"body_force_work", "body-force work dt f_body . v^{n+1/2} and impulse into the ledger",

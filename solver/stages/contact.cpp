@@ -14,6 +14,10 @@
 //   (frictionless, 100 us): with the difference of the gradients the block lost 9.3 % of its
 //   velocity, with the heaviest body's normal 0.06 %. Components a wall or the axis holds at
 //   that node are left out.
+// - Gap check (default): at such a node a body takes part only if its particles' domains touch
+//   the heaviest body's, or would within the step (stage 2 below); without it, bodies sharing a
+//   node interact up to about a cell apart (measured: bars 2 cells apart at the finest grid of
+//   verification/contact started to push each other in the first steps instead of at 10 us).
 // - Centre-of-mass velocity at n+1: v_cm = sum_f m_f v_f^{n+1} / sum_f m_f. Body f approaches
 //   when (v_f^{n+1} - v_cm) . n_f > 0; then its normal relative velocity is removed,
 //   dv_f -= ((v_f - v_cm) . n_f) n_f, and with friction mu its tangential relative velocity is
@@ -29,6 +33,7 @@
 //   internal energy, weighted by the mass projection's S_ip m_p (contact_heating), so the total
 //   energy is conserved to round-off; with heat = "ledger" W is booked as contact_work.
 #include <cmath>
+#include <cstdint>
 
 #include "sim/simulation.hpp"
 #include "stages/constraints.hpp"
@@ -50,47 +55,116 @@ inline double node_excess(const Grid& g, std::size_t k, double dt) {
 
 void resolve_contact(Simulation& sim) {
   Grid& g = sim.grid;
+  const auto& ps = sim.particles;
   const double dt = sim.dt, mu = sim.settings.contact_friction;
-  const bool to_internal = sim.settings.contact_heat_to_internal;
+  const bool to_internal = sim.settings.contact_heat_to_internal, gap_check = sim.settings.contact_gap_check;
   const auto cons = constraints(sim);
   const int fields = g.fields();
   const std::size_t layer = g.layer_size();
-  // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
-  const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
-    double mass = 0.0, px = 0.0, py = 0.0, heaviest = 0.0;
+
+  // 1. Candidate nodes (two or more bodies present): the heaviest body and its unit outward
+  //    normal, without the components a wall or the axis holds there.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < layer; ++i) {
+    double heaviest = 0.0;
     int present = 0, ref = 0;
     for (int f = 0; f < fields; ++f) {
-      const std::size_t k = i + f * layer;
-      g.contact_heat[k] = 0.0;
-      const double m = g.mass[k];
+      const double m = g.mass[i + f * layer];
       if (!(m > 0.0)) continue;
       ++present;
-      mass += m;
-      px += m * (g.velocity_x[k] + g.delta_x[k]);
-      py += m * (g.velocity_y[k] + g.delta_y[k]);
       if (m > heaviest) heaviest = m, ref = f;
     }
-    if (present < 2) return;
+    g.contact_normal_x[i] = g.contact_normal_y[i] = 0.0;
+    g.contact_ref[i] = ref;
+    if (present < 2) continue;
     const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
     bool held[2] = {false, false};
     for (const auto& c : cons)
       if (c.holds(pos)) held[c.axis] = true;
-    if (held[0] && held[1]) return;
+    const std::size_t r = i + ref * layer;
+    const double nx = held[0] ? 0.0 : g.mass_gradient_x[r], ny = held[1] ? 0.0 : g.mass_gradient_y[r];
+    const double len = std::hypot(nx, ny);
+    if (!(len > 0.0)) continue;
+    g.contact_normal_x[i] = nx / len;
+    g.contact_normal_y[i] = ny / len;
+  }
+
+  // 2. Gap check: each body's front at a candidate node, the farthest reach of its particles'
+  //    domains along its outward normal (the reference body's n, the others' -n); a rectangle of
+  //    half-widths (lx, ly) reaches |nx| lx + |ny| ly past its centre. The gap between the
+  //    reference body and body f is then -(front_ref + front_f): zero where their domains touch,
+  //    negative where they overlap.
+  if (gap_check)
+    scatter_max_to_nodes(ps.size(), g.node_count(), g.contact_front.data(), sim.scatter_buffer,
+                         [&](std::size_t p, double* out) {
+                           const int f = ps.field[p];
+                           const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
+                           for_each_node(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
+                             if (!(s > 0.0)) return;  // the stencil's zero padding
+                             const std::size_t i = k - static_cast<std::size_t>(f) * layer;
+                             const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
+                             if (nx == 0.0 && ny == 0.0) return;
+                             const double sign = f == g.contact_ref[i] ? 1.0 : -1.0;
+                             const double reach = sign * (x * nx + y * ny) + std::abs(nx) * lx + std::abs(ny) * ly;
+                             out[k] = std::max(out[k], reach);
+                           });
+                         });
+  // Bodies count as touching within gap_tolerance cells. In pressed contact the estimated gap
+  // wanders by ~1e-3 to 1e-2 of a cell (the domain edges move with velocities interpolated from
+  // node rows the contact does not correct): with a round-off tolerance the contact flickers,
+  // each re-engagement a small inelastic impact (measured on verification/contact's sliding
+  // block: frictionless velocity loss 0.17 % instead of 0.06 %, friction error 0.76 % instead
+  // of 0.15 %; 1e-3 of a cell still flickers, 1e-2 does not). Approaching bodies then meet
+  // gap_tolerance cells early, instead of up to a cell early without the check.
+  const double touch_tol = sim.settings.contact_gap_tolerance * g.h();
+
+  // 3. Corrections at the nodes where bodies touch.
+  // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
+  const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
+    for (int f = 0; f < fields; ++f) g.contact_heat[i + f * layer] = 0.0;
+    const double nx0 = g.contact_normal_x[i], ny0 = g.contact_normal_y[i];
+    if (nx0 == 0.0 && ny0 == 0.0) return;
+    const int ref = g.contact_ref[i];
+    const std::size_t r = i + ref * layer;
+    // Body f (not the reference) touches when the gap, shrunk by its closing over the step at
+    // the half-step velocities, is closed: the domains touch now or would overlap at n+1.
+    auto touches = [&](int f) {
+      const std::size_t k = i + f * layer;
+      if (!(g.mass[k] > 0.0)) return false;
+      if (!gap_check) return true;
+      const double gap = -(g.contact_front[r] + g.contact_front[k]);
+      const double closing = (g.half_x[r] - g.half_x[k]) * nx0 + (g.half_y[r] - g.half_y[k]) * ny0;
+      return gap - dt * std::max(closing, 0.0) <= touch_tol;
+    };
+    std::uint64_t touching = 0;  // bit f: body f takes part (the scene allows at most 64 bodies)
+    for (int f = 0; f < fields; ++f)
+      if (f != ref && touches(f)) touching |= std::uint64_t{1} << f;
+    if (touching == 0) return;
+    touching |= std::uint64_t{1} << ref;
+    auto engaged = [&](int f) { return (touching >> f) & 1u; };
+    const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
+    bool held[2] = {false, false};
+    for (const auto& c : cons)
+      if (c.holds(pos)) held[c.axis] = true;
+    double mass = 0.0, px = 0.0, py = 0.0;
+    for (int f = 0; f < fields; ++f) {
+      if (!engaged(f)) continue;
+      const std::size_t k = i + f * layer;
+      const double m = g.mass[k];
+      mass += m;
+      px += m * (g.velocity_x[k] + g.delta_x[k]);
+      py += m * (g.velocity_y[k] + g.delta_y[k]);
+    }
     const double cmx = px / mass, cmy = py / mass;
     double before = 0.0, rx = 0.0, ry = 0.0;
     for (int f = 0; f < fields; ++f) {
+      if (!engaged(f)) continue;
       const std::size_t k = i + f * layer;
       const double m = g.mass[k];
-      if (!(m > 0.0)) continue;
       before += node_excess(g, k, dt);
       // The interface normal is the heaviest body's outward normal (others see it reversed).
-      const std::size_t r = i + ref * layer;
       const double sign = f == ref ? 1.0 : -1.0;
-      double nx = held[0] ? 0.0 : sign * g.mass_gradient_x[r];
-      double ny = held[1] ? 0.0 : sign * g.mass_gradient_y[r];
-      const double len = std::hypot(nx, ny);
-      if (!(len > 0.0)) continue;
-      nx /= len, ny /= len;
+      const double nx = sign * nx0, ny = sign * ny0;
       const double relx = g.velocity_x[k] + g.delta_x[k] - cmx, rely = g.velocity_y[k] + g.delta_y[k] - cmy;
       const double vn = relx * nx + rely * ny;
       if (!(vn > 0.0)) continue;  // separating or sliding: the bodies move freely
@@ -105,12 +179,12 @@ void resolve_contact(Simulation& sim) {
       g.delta_x[k] += cx, g.delta_y[k] += cy;
       rx += m * cx, ry += m * cy;
     }
-    // Exact momentum: whatever the corrections do not cancel, all bodies at the node share.
+    // Exact momentum: whatever the corrections do not cancel, all touching bodies share.
     const double sx = rx / mass, sy = ry / mass;
     double after = 0.0;
     for (int f = 0; f < fields; ++f) {
+      if (!engaged(f)) continue;
       const std::size_t k = i + f * layer;
-      if (!(g.mass[k] > 0.0)) continue;
       g.delta_x[k] -= sx, g.delta_y[k] -= sy;
       g.half_x[k] = held[0] ? g.half_x[k] : g.velocity_x[k] + 0.5 * g.delta_x[k];
       g.half_y[k] = held[1] ? g.half_y[k] : g.velocity_y[k] + 0.5 * g.delta_y[k];
@@ -121,7 +195,8 @@ void resolve_contact(Simulation& sim) {
     acc[1] += std::hypot(rx, ry);
     acc[2] += 1.0;
     if (to_internal)
-      for (int f = 0; f < fields; ++f) g.contact_heat[i + f * layer] = -work / mass;
+      for (int f = 0; f < fields; ++f)
+        if (engaged(f)) g.contact_heat[i + f * layer] = -work / mass;
   });
   sim.ledger.contact_work += sums[0];
   sim.ledger.contact_impulse_residual += sums[1];

@@ -7,7 +7,9 @@
 #include <omp.h>
 
 #include <array>
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace inchm {
@@ -42,6 +44,36 @@ void scatter_to_nodes(std::size_t particles, std::size_t nodes, const std::array
         for (int tt = 0; tt < threads; ++tt) s += buffer[(static_cast<std::size_t>(tt) * F + f) * nodes + n];
         targets[f][n] = s;
       }
+  }
+}
+
+/// Maximum of contributions per node from a particle loop: kernel(p, double* out) raises
+/// out[node] with std::max. The target is overwritten (-infinity where nothing reached it).
+/// Deterministic for any thread count: the maximum does not depend on the order.
+template <class Kernel>
+void scatter_max_to_nodes(std::size_t particles, std::size_t nodes, double* target, std::vector<double>& buffer,
+                          Kernel&& kernel) {
+  const double none = -std::numeric_limits<double>::infinity();
+  const int threads = omp_get_max_threads();
+  if (threads == 1) {
+    std::fill(target, target + nodes, none);
+    for (std::size_t p = 0; p < particles; ++p) kernel(p, target);
+    return;
+  }
+  buffer.resize(static_cast<std::size_t>(threads) * nodes);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    double* out = buffer.data() + static_cast<std::size_t>(t) * nodes;
+    std::fill(out, out + nodes, none);
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < particles; ++p) kernel(p, out);
+#pragma omp for schedule(static)
+    for (std::size_t n = 0; n < nodes; ++n) {
+      double m = none;
+      for (int tt = 0; tt < threads; ++tt) m = std::max(m, buffer[static_cast<std::size_t>(tt) * nodes + n]);
+      target[n] = m;
+    }
   }
 }
 

@@ -225,6 +225,62 @@ TEST(Contact, RestartContinuesBitForBit) {
   fs::remove_all(base);
 }
 
+/// The head-on blocks with the right one moved `gap` cm to the right and the given [contact] keys.
+std::string head_on_gapped(double gap, const std::string& keys) {
+  std::string text = head_on(true);
+  const auto at = text.find("[contact]\n") + std::string("[contact]\n").size();
+  text.insert(at, keys);
+  auto move = [&](const std::string& from, double to) {
+    const auto k = text.rfind(from);
+    text.replace(k, from.size(), from.substr(0, from.find('=') + 2) + std::to_string(to));
+  };
+  move("x_max = 1.5", 1.5 + gap);
+  move("x_min = 1.0", 1.0 + gap);
+  return text;
+}
+
+/// First time the left block's momentum moves (relative 1e-12), or -1 if not before end.
+double first_touch(const std::string& text, double end) {
+  const auto scene = testing::scene_from_text(text);
+  Simulation sim(scene);
+  seed_particles(sim);
+  std::vector<char> left(sim.particles.size());
+  for (std::size_t p = 0; p < left.size(); ++p) left[p] = sim.particles.x[p] < 1.0;
+  auto momentum = [&] {
+    double p = 0;
+    for (std::size_t k = 0; k < left.size(); ++k)
+      if (left[k]) p += sim.particles.mass[k] * sim.particles.u[k];
+    return p;
+  };
+  const double p0 = momentum();
+  while (sim.time < end) {
+    testing::advance(sim, 1);
+    if (std::abs(momentum() / p0 - 1) > 1e-12) return sim.time;
+  }
+  return -1;
+}
+
+TEST(Contact, GapCheckKeepsApartBodiesFree) {
+  // A gap of one cell (2 particle spacings): the blocks meet at gap / (2 v) = 0.03125 / 0.002
+  // = 15.6 us. With the gap check nothing happens before that (stand-off 0.01 cell = 0.16 us);
+  // without it the blocks share nodes and interact at once.
+  const double gap = 0.03125, meet = gap / 0.002;
+  const double with = first_touch(head_on_gapped(gap, ""), meet + 1.0);
+  const double without = first_touch(head_on_gapped(gap, "gap_check = false\n"), meet + 1.0);
+  std::cout << "[ measured ] gapped blocks first interact at " << with << " us with the gap check, " << without
+            << " us without (they meet at " << meet << " us)\n";
+  EXPECT_GT(with, meet - 0.01 * 0.03125 / 0.002 - 0.01);
+  EXPECT_LT(with, meet + 0.02);
+  EXPECT_GT(without, 0.0);
+  EXPECT_LT(without, 1.0);
+}
+
+TEST(Contact, GapToleranceOutOfRangeIsAnInputError) {
+  EXPECT_THROW(testing::scene_from_text(head_on_gapped(0.0, "gap_tolerance = -0.1\n")), InputError);
+  EXPECT_THROW(testing::scene_from_text(head_on_gapped(0.0, "gap_tolerance = 2\n")), InputError);
+  EXPECT_NO_THROW(testing::scene_from_text(head_on_gapped(0.0, "gap_tolerance = 0\n")));
+}
+
 TEST(Contact, NeedsTwoBodies) {
   std::string one = head_on(true);
   one = one.substr(0, one.rfind("[[bodies]]"));

@@ -50,6 +50,17 @@ for _c in FULL_CELLS:
     runs.register(f"contact_bar_h{_c:g}", str(BAR), sets=[f"grid.cell={_c!r}"],
                   tier="quick" if _c in QUICK_CELLS else "full")
 runs.register("contact_bar_stuck", str(CONTROL), tier="quick")
+# Gapped bars: the right bar starts GAP to the right, so the bars meet at GAP / (2 v) = 10 us and
+# then rebound as the touching pair does. GAP is a whole number of particle spacings on every
+# cell of the ladder (the seeding fills whole sub-cells) and 2 cells at the finest: without the
+# gap check the bars share nodes from the start.
+GAP = 0.02                        # cm
+GAP_TOLERANCE = 0.01              # cells: the [contact] default (solver/stages/contact.cpp)
+_gapped = [f"bodies.1.shape.x_min={3.0 + GAP!r}", f"bodies.1.shape.x_max={5.0 + GAP!r}", "run.end_time=20.0"]
+for _c in QUICK_CELLS:
+    runs.register(f"contact_gap_h{_c:g}", str(BAR), sets=[f"grid.cell={_c!r}"] + _gapped, tier="quick")
+runs.register("contact_gap_nocheck", str(BAR), sets=["grid.cell=0.02", "contact.gap_check=false"] + _gapped,
+              tier="quick")
 for _mu in FRICTIONS:
     runs.register(f"contact_slide_mu{_mu:g}", str(SLIDE), sets=[f"contact.friction={_mu!r}"], tier="quick")
 
@@ -133,6 +144,62 @@ def test_bar_rebound_quick():
 def test_bar_rebound_full():
     errs, _ = bar_ladder(FULL_CELLS)
     assert CASE.gate("bar full finest: |1 + rebound ratio|", errs[-1], "<=", 0.03, "elastic theory: -1")
+
+
+def first_touch(name):
+    """(time of the first history row where the left bar's momentum moved, largest dt, history rows)."""
+    run, s, h = audited(name)
+    left = materials(run.out)["left_bar"]
+    t, p = left["time"], left["momentum_x"]
+    moved = np.abs(p / p[0] - 1) > 1e-9
+    t_first = float(t[np.argmax(moved)]) if moved.any() else float("inf")
+    return run, t_first, float(np.max(h["dt"])), t, p
+
+
+@pytest.mark.quick
+def test_gapped_bars_meet_on_time():
+    """The gap check: bars GAP apart keep their momentum until they meet, then rebound."""
+    t_meet = GAP / (2 * V_BAR)
+    exact_crossing = t_meet + BAR_LENGTH / C_L
+    errs = []
+    for c in QUICK_CELLS:
+        name = f"contact_gap_h{c:g}"
+        run, t_first, dt, t, p = first_touch(name)
+        # Earliest allowed: the tolerance's stand-off (closing speed 2 v) and one step of the
+        # predicted gap; latest: the step after the meeting plus the history stride.
+        early = GAP_TOLERANCE * c / (2 * V_BAR) + dt
+        stride = 5 * dt + dt  # bar_rebound.toml: history every 5 steps
+        k = int(np.argmax(p < 0))
+        crossing = t[k - 1] + (t[k] - t[k - 1]) * p[k - 1] / (p[k - 1] - p[k])
+        err = crossing / exact_crossing - 1
+        ratio = p[-1] / p[0]
+        errs.append(abs(err))
+        print(f"contact gapped bars cell {c}: first momentum change at {t_first:.3f} us (meet {t_meet:.3f}, allowed "
+              f"[{t_meet - early:.3f}, {t_meet + stride:.3f}]), zero crossing {crossing:.4f} vs {exact_crossing:.4f} "
+              f"({err:+.3%}), rebound ratio {ratio:.5f}")
+        CASE.metric(f"gap_first_touch_h{c:g}", t_first, "us", rtol=1e-6, doc=f"first change of the left bar's momentum (bars meet at {t_meet:g} us)")
+        CASE.metric(f"gap_crossing_error_h{c:g}", err, atol=1e-6, doc="momentum zero crossing / (t_meet + L / c_L) - 1")
+        CASE.metric(f"gap_rebound_ratio_h{c:g}", ratio, rtol=1e-6, doc="left bar's final / initial momentum (exact -1)")
+        assert CASE.gate(f"gapped bars h {c:g}: no contact before they meet (first change - t_meet) [us]",
+                         t_first - t_meet, ">=", -early, "tolerance stand-off + one step")
+        assert CASE.gate(f"gapped bars h {c:g}: contact once they meet (first change - t_meet) [us]",
+                         t_first - t_meet, "<=", stride, "one step + the history stride")
+        assert CASE.gate(f"gapped bars h {c:g}: bars rebound (ratio <= -0.8)", ratio, "<=", -0.8, "they separate")
+    assert CASE.gate("gapped bars finest: |zero crossing / (t_meet + L/c_L) - 1|", errs[-1], "<=", 0.02,
+                     "elastic theory after the meeting")
+    assert CASE.gate("gapped bars: crossing error falls (finest / coarsest)", errs[-1] / errs[0], "<=", 0.5,
+                     "the stand-off is a fraction of a cell")
+
+
+@pytest.mark.quick
+def test_without_gap_check_gapped_bars_touch_at_once():
+    """The control: with gap_check = false the bars, 1 cell apart, interact from the first steps."""
+    run, t_first, dt, t, p = first_touch("contact_gap_nocheck")
+    print(f"contact gapped bars without the gap check (cell 0.02): first momentum change at {t_first:.3f} us "
+          f"(they meet at {GAP / (2 * V_BAR):.3f})")
+    CASE.metric("gap_nocheck_first_touch", t_first, "us", rtol=1e-6, doc="the same with contact.gap_check = false")
+    assert CASE.gate("control: without the gap check the bars feel each other before 1 us", t_first, "<", 1.0,
+                     "the test can tell the gap check from none")
 
 
 @pytest.mark.quick
