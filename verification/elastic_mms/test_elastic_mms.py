@@ -255,9 +255,10 @@ def test_wall_effect_goes_with_domains_inside_the_walls():
     assert all(ok), d
 
 
-def _time_errors(tier, sets=()):
-    cells, cfls, ref_cfl = TIME[tier]
-    tag = "time" + ("_first_order" if sets else "")
+def _time_errors(tier, sets=(), cells=None):
+    cells = cells or TIME[tier][0]
+    _, cfls, ref_cfl = TIME[tier]
+    tag = "time" + ("_first_order" if sets else "") + ("" if cells == TIME[tier][0] else f"_{cells}")
 
     def fields(c):
         run = _run(cells, sets=[f"run.cfl={c}", *sets], tag=f"{tag}_{tier}_cfl{c}")
@@ -286,6 +287,8 @@ def _time_errors(tier, sets=()):
 
 
 TIME_ORDER_REASON = (
+    "an O(dt h^2) term (test_time_error_first_order_part_is_dt_h2; the half-step velocity of the "
+    "stress update is not the midpoint of the re-projected grid velocities, README) keeps the "
     "time order at a fixed grid below 2 (16 cells, cfl 0.8->0.4->0.2->0.1: node velocity 1.47, "
     "1.25, 1.19; node stress 1.64, 0.85, 0.92; at 32 cells, measured with the domains inside the "
     "walls, 1.72, 1.52, 1.34 / 2.13, 1.13, 0.86): a low-order time error that shrinks with h "
@@ -308,6 +311,42 @@ def test_time_order(tier):
                         doc=f"gate >= {TIME_ORDER_GATE} not met: expected failure")
             ok &= o >= TIME_ORDER_GATE
     assert ok, TIME_ORDER_REASON
+
+
+def _fit_dt_parts(cfls, errors):
+    """e(cfl) = a cfl^2 + b cfl by least squares relative to e: the dt^2 and the dt part."""
+    c = np.asarray(cfls, dtype=float)
+    e = np.asarray(errors, dtype=float)
+    design = np.stack([c ** 2, c], axis=1) / e[:, None]
+    a, b = np.linalg.lstsq(design, np.ones_like(e), rcond=None)[0]
+    return float(a), float(b)
+
+
+@pytest.mark.quick
+def test_time_error_first_order_part_is_dt_h2():
+    """What keeps the fixed-grid time order below 2 (test_time_order) is a term O(dt h^2): on the
+    cfl ladder (dt = cfl h / c) the fitted first-order coefficient b must fall like h^(p+1)
+    with p + 1 >= 2.5 from 16 to 32 cells (p = 2: dt h^2; measured 3.2 velocity, 3.3 stress),
+    i.e. at a fixed cfl it vanishes faster than the h^2 space error. A first-order time error
+    independent of h (p + 1 = 1) would fail. Its mechanism, measured (README): the stress
+    update's half-step velocity v^n + dt a / 2 is not the midpoint of v^n and the next step's
+    projection of the FLIP-updated particles, v^n + dt P I a (P I = M_lumped^-1 M_consistent)."""
+    cfls = TIME["quick"][1]
+    coarse = _time_errors("quick", cells=16)
+    fine = _time_errors("quick", cells=32)
+    ok = True
+    for field in GATED_FIELDS:
+        a16, b16 = _fit_dt_parts(cfls, coarse[field])
+        a32, b32 = _fit_dt_parts(cfls, fine[field])
+        slope = float(np.log2(b16 / b32)) if b16 > 0 and b32 > 0 else float("nan")
+        print(f"time error {field}: e = a cfl^2 + b cfl, 16 cells a {a16:.3e} b {b16:.3e}, 32 cells a {a32:.3e} "
+              f"b {b32:.3e}: b falls as h^{slope:.2f}, a as h^{np.log2(a16 / a32):.2f}")
+        for cells, a, b in ((16, a16, b16), (32, a32, b32)):
+            CASE.metric(f"time_fit_{field}_dt2_{cells}", a, rtol=1e-6, doc=f"dt^2 coefficient (per cfl^2), {cells} cells")
+            CASE.metric(f"time_fit_{field}_dt1_{cells}", b, rtol=1e-6, doc=f"first-order coefficient (per cfl), {cells} cells")
+        ok &= CASE.gate(f"time error's first-order part falls with h, 16 -> 32 cells, {field} (exponent)", slope,
+                        ">=", 2.5, "O(dt h^2): vanishes at fixed cfl faster than the space error")
+    assert ok
 
 
 def test_time_centring_cuts_the_time_error():
