@@ -67,6 +67,7 @@ class Grid {
   std::vector<double> half_y;
   std::vector<double> delta_x;     ///< v_i^{n+1} - v_i^n after boundary conditions [cm/us]
   std::vector<double> delta_y;
+  std::vector<std::uint8_t> held;  ///< components advance_nodes held this step (bit 0: x, bit 1: y)
   // Contact only (fields() > 1), empty otherwise:
   std::vector<double> mass_gradient_x;  ///< sum_p m_p dS_ip/dx per field: the body's interface normal [g/cm]
   std::vector<double> mass_gradient_y;
@@ -74,6 +75,8 @@ class Grid {
   std::vector<double> contact_normal_x;  ///< per node (one layer): the heaviest body's unit outward normal, 0 off contact
   std::vector<double> contact_normal_y;
   std::vector<std::int32_t> contact_ref;  ///< per node (one layer): the field whose normal that is
+  std::vector<double> contact_mass;     ///< per node (one layer): mass of the touching bodies, 0 where none touch [g]
+  std::vector<std::uint64_t> contact_touching;  ///< per node (one layer): bit f set when body f took part
   std::vector<double> contact_front;    ///< per field: max over its particles at the node of the domain's reach along its normal [cm]
 
  private:

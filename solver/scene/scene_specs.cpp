@@ -61,6 +61,10 @@ const BlockSpec& numerics() {
          "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the ledger"),
        b("time_centred_pressure", "true",
          "use a half-step predictor pressure in force and work (second order in time); false = pressure at n"),
+       c("half_step_velocity", "\"grid\"", {"grid", "reprojected"},
+         "node velocity at n+1/2 for the stress, work, volume and positions: grid = v^n + dv/2, the node "
+         "update's midpoint; reprojected = v^n + P I dv/2, the midpoint of successive steps' projected "
+         "velocities (no O(dt h^2) time error, no FLIP transfer mismatch; one more gather and scatter)"),
        q("max_domain_stretch", "1.0", units::dimensionless(),
          "cap on a particle's domain half-width, in cells (GIMP)")}};
   return s;

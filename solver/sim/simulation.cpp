@@ -22,6 +22,7 @@ Simulation::Simulation(const scene::Scene& scene)
   settings.shock_share = scene.numerics.real("shock_share");
   settings.smoothing_to_internal = scene.numerics.text("smoothing_energy") == "internal";
   settings.time_centred_pressure = scene.numerics.flag("time_centred_pressure");
+  settings.reprojected_half_step = scene.numerics.text("half_step_velocity") == "reprojected";
   settings.max_half_width = scene.numerics.real("max_domain_stretch") * scene.cell;
   settings.c_linear = scene.viscosity.real("linear");
   settings.c_quadratic = scene.viscosity.real("quadratic");

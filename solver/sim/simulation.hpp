@@ -36,6 +36,7 @@ struct SchemeSettings {
   double shock_share = 0.1;          ///< q / (P + q) at which the shock blend is fully on
   bool smoothing_to_internal = true;
   bool time_centred_pressure = true;
+  bool reprojected_half_step = false;  ///< v^{n+1/2} = v^n + P I dv / 2 (else the grid midpoint v^n + dv / 2)
   double max_half_width = 1.0;       ///< cap on particle half-width [cm] (set from cells)
   double c_linear = 0.2, c_quadratic = 2.0;
   double cfl = 0.4, max_dt = 1e30;
@@ -77,6 +78,8 @@ class Simulation {
   void index_materials();
   /// Per-thread scratch for deterministic node scatters.
   std::vector<double> scatter_buffer;
+  /// m_i (P I dv)_i per node (numerics.half_step_velocity = "reprojected"; stages/reprojection.cpp).
+  std::vector<double> reprojected_x, reprojected_y;
 
  private:
   const scene::Scene* scene_;

@@ -47,6 +47,11 @@ StepPlan build_step_plan(const Simulation& sim) {
                         "approaching normal velocities equalised along the mass-gradient normal "
                         "(momentum-conserving), Coulomb friction; bodies separate freely",
                     &resolve_contact});
+  if (sim.settings.reprojected_half_step)
+    plan.push_back({"reproject_half_step",
+                    "v^{n+1/2} = v^n + P I dv / 2 at free node components (the midpoint of successive projected "
+                    "velocities); ledger terms of non-free nodes rebooked",
+                    &reproject_half_step});
   if (sim.body_force)
     plan.push_back({"body_force_work", "body-force work dt f_body . v^{n+1/2} and impulse into the ledger",
                     &body_force_work});

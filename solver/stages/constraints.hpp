@@ -25,6 +25,15 @@ struct Constraint {
   }
 };
 
+/// The components advance_nodes held at layer node i this step (bit 0: x, bit 1: y), from any
+/// body's layer that has mass there. Stages after advance_nodes use this, not constraints():
+/// a piston face has moved on by then.
+inline unsigned held_bits(const Grid& g, std::size_t i) {
+  unsigned bits = 0;
+  for (int f = 0; f < g.fields(); ++f) bits |= g.held[i + static_cast<std::size_t>(f) * g.layer_size()];
+  return bits;
+}
+
 inline std::array<Constraint, 4> constraints(const Simulation& sim) {
   std::array<Constraint, 4> c{};
   const Grid& g = sim.grid;

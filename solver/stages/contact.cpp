@@ -58,7 +58,6 @@ void resolve_contact(Simulation& sim) {
   const auto& ps = sim.particles;
   const double dt = sim.dt, mu = sim.settings.contact_friction;
   const bool to_internal = sim.settings.contact_heat_to_internal, gap_check = sim.settings.contact_gap_check;
-  const auto cons = constraints(sim);
   const int fields = g.fields();
   const std::size_t layer = g.layer_size();
 
@@ -77,10 +76,9 @@ void resolve_contact(Simulation& sim) {
     g.contact_normal_x[i] = g.contact_normal_y[i] = 0.0;
     g.contact_ref[i] = ref;
     if (present < 2) continue;
-    const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
-    bool held[2] = {false, false};
-    for (const auto& c : cons)
-      if (c.holds(pos)) held[c.axis] = true;
+    // Held components as advance_nodes held them (a piston face has moved on since).
+    const unsigned bits = held_bits(g, i);
+    const bool held[2] = {(bits & 1u) != 0, (bits & 2u) != 0};
     const std::size_t r = i + ref * layer;
     const double nx = held[0] ? 0.0 : g.mass_gradient_x[r], ny = held[1] ? 0.0 : g.mass_gradient_y[r];
     const double len = std::hypot(nx, ny);
@@ -122,6 +120,8 @@ void resolve_contact(Simulation& sim) {
   // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
   const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
     for (int f = 0; f < fields; ++f) g.contact_heat[i + f * layer] = 0.0;
+    g.contact_mass[i] = 0.0;
+    g.contact_touching[i] = 0;
     const double nx0 = g.contact_normal_x[i], ny0 = g.contact_normal_y[i];
     if (nx0 == 0.0 && ny0 == 0.0) return;
     const int ref = g.contact_ref[i];
@@ -142,10 +142,8 @@ void resolve_contact(Simulation& sim) {
     if (touching == 0) return;
     touching |= std::uint64_t{1} << ref;
     auto engaged = [&](int f) { return (touching >> f) & 1u; };
-    const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
-    bool held[2] = {false, false};
-    for (const auto& c : cons)
-      if (c.holds(pos)) held[c.axis] = true;
+    const unsigned bits = held_bits(g, i);
+    const bool held[2] = {(bits & 1u) != 0, (bits & 2u) != 0};
     double mass = 0.0, px = 0.0, py = 0.0;
     for (int f = 0; f < fields; ++f) {
       if (!engaged(f)) continue;
@@ -155,6 +153,8 @@ void resolve_contact(Simulation& sim) {
       px += m * (g.velocity_x[k] + g.delta_x[k]);
       py += m * (g.velocity_y[k] + g.delta_y[k]);
     }
+    g.contact_mass[i] = mass;
+    g.contact_touching[i] = touching;
     const double cmx = px / mass, cmy = py / mass;
     double before = 0.0, rx = 0.0, ry = 0.0;
     for (int f = 0; f < fields; ++f) {

@@ -50,6 +50,7 @@ void advance_nodes(Simulation& sim) {
   // Boundary impulse: (m_i dv_i - dt f_i) is the reaction impulse of the constraint.
   const auto sums = parallel_sums<5>(nodes, [&](std::size_t i, std::array<double, 5>& acc) {
     const double m = g.mass[i];
+    g.held[i] = 0;
     if (!(m > 0.0)) {
       g.half_x[i] = g.half_y[i] = g.delta_x[i] = g.delta_y[i] = 0.0;
       return;
@@ -93,6 +94,9 @@ void advance_nodes(Simulation& sim) {
         acc[4] += (m * dv[t] - dt * f[t]) * half[t];
       }
     }
+    // The stages after this one (contact, reprojection) must see the same held set even
+    // though a piston face has moved on by the end of this stage.
+    g.held[i] = static_cast<std::uint8_t>((held[0] ? 1 : 0) | (held[1] ? 2 : 0));
     g.half_x[i] = half[0];
     g.half_y[i] = half[1];
     g.delta_x[i] = dv[0];

@@ -22,6 +22,9 @@ void update_particles(Simulation& sim) {
   const bool smoothing_to_internal = sim.settings.smoothing_to_internal;
   const double max_half = sim.settings.max_half_width;
   const bool gimp = sim.settings.shape == ShapeKind::Gimp;
+  // With the re-projected half-step velocity the work already equals the particles' FLIP
+  // kinetic-energy change (stages/reprojection.cpp): there is no mismatch to return.
+  const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
   const std::size_t n = ps.size();
 
   // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
@@ -53,7 +56,7 @@ void update_particles(Simulation& sim) {
     const double ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
     // Kinetic energy the grid gained but the FLIP transfer did not give this particle
     // (sum_i S_ip |dv_i|^2 - |dv_p|^2 >= 0): returned to its internal energy.
-    const double mismatch = 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy));
+    const double mismatch = mismatch_to_internal ? 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy)) : 0.0;
     const double smoothing = 0.5 * m * ((fx * fx + fy * fy) - (ux * ux + uy * uy));
     e += mismatch / m;
     if (smoothing_to_internal) e += smoothing / m;

@@ -23,6 +23,7 @@ void predict_half_step(Simulation& sim);    ///< sigma* = P^{n+1/2} + q from a h
 void node_forces(Simulation& sim);          ///< f_i
 void advance_nodes(Simulation& sim);        ///< v_i^{n+1/2}, v_i^{n+1}, boundary conditions, boundary work
 void resolve_contact(Simulation& sim);      ///< contact between bodies' velocity fields (M6; stages/contact.cpp)
+void reproject_half_step(Simulation& sim);  ///< v^{n+1/2} = v^n + P I dv / 2 (stages/reprojection.cpp)
 void update_particles(Simulation& sim);     ///< density, energy, velocity (FLIP/PIC), position, domain
 void contact_heating(Simulation& sim);      ///< the contact's kinetic-energy loss into the particles' E
 void smooth_velocity_in_shocks(Simulation& sim);  ///< momentum-conserving relaxation behind a shock switch
