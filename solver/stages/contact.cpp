@@ -13,7 +13,9 @@
 //   pushes against the sliding ("ploughing"). Measured on verification/contact's sliding block
 //   (frictionless, 100 us): with the difference of the gradients the block lost 9.3 % of its
 //   velocity, with the heaviest body's normal 0.06 %. Components a wall or the axis holds at
-//   that node are left out.
+//   that node are left out of the normal and of the friction (before, friction could change a
+//   wall node's normal velocity: found when the re-projected half step's bookkeeping, which
+//   assumes held components have dv = 0, did not close in the disc-into-plate unit test).
 // - Gap check (default): at such a node a body takes part only if its particles' domains touch
 //   the heaviest body's, or would within the step (stage 2 below); without it, bodies sharing a
 //   node interact up to about a cell apart (measured: bars 2 cells apart at the finest grid of
@@ -165,7 +167,10 @@ void resolve_contact(Simulation& sim) {
       // The interface normal is the heaviest body's outward normal (others see it reversed).
       const double sign = f == ref ? 1.0 : -1.0;
       const double nx = sign * nx0, ny = sign * ny0;
-      const double relx = g.velocity_x[k] + g.delta_x[k] - cmx, rely = g.velocity_y[k] + g.delta_y[k] - cmy;
+      // A component a wall or the axis holds takes no correction, normal or frictional: the
+      // relative velocity is that of the free components (the tangent of a wall node is along it).
+      const double relx = held[0] ? 0.0 : g.velocity_x[k] + g.delta_x[k] - cmx;
+      const double rely = held[1] ? 0.0 : g.velocity_y[k] + g.delta_y[k] - cmy;
       const double vn = relx * nx + rely * ny;
       if (!(vn > 0.0)) continue;  // separating or sliding: the bodies move freely
       double cx = -vn * nx, cy = -vn * ny;
@@ -185,7 +190,8 @@ void resolve_contact(Simulation& sim) {
     for (int f = 0; f < fields; ++f) {
       if (!engaged(f)) continue;
       const std::size_t k = i + f * layer;
-      g.delta_x[k] -= sx, g.delta_y[k] -= sy;
+      if (!held[0]) g.delta_x[k] -= sx;
+      if (!held[1]) g.delta_y[k] -= sy;
       g.half_x[k] = held[0] ? g.half_x[k] : g.velocity_x[k] + 0.5 * g.delta_x[k];
       g.half_y[k] = held[1] ? g.half_y[k] : g.velocity_y[k] + 0.5 * g.delta_y[k];
       after += node_excess(g, k, dt);

@@ -8,7 +8,8 @@
 /// and the particle work  m_p dE_p = -dt V_p^n sigma_p* div_p(v^{n+1/2})  use the same operator,
 /// the same stress sigma* = P + q and the same half-step node velocity, so the kinetic energy the
 /// grid gains is exactly the internal energy the particles lose. The FLIP kinetic-energy
-/// mismatch of the grid-to-particle transfer is returned to each particle's internal energy.
+/// mismatch of the grid-to-particle transfer is returned to each particle's internal energy
+/// (none with numerics.half_step_velocity = "reprojected": reproject_half_step).
 
 #include <vector>
 

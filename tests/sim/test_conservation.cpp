@@ -62,7 +62,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}},
                       Variant{"planar", {"numerics.flip=0.9"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.smoothing_energy=ledger"}},
-                      Variant{"planar", {"numerics.time_centred_pressure=false"}}),
+                      Variant{"planar", {"numerics.time_centred_pressure=false"}},
+                      Variant{"planar", {"numerics.half_step_velocity=reprojected"}}, Variant{"axisymmetric", {"numerics.half_step_velocity=reprojected"}},
+                      Variant{"planar", {"numerics.flip=0.9", "numerics.half_step_velocity=reprojected"}}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 TEST(ClosedBoxLedger, SmoothingToLedgerIsBookedAndPositive) {

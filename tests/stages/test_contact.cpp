@@ -118,7 +118,12 @@ INSTANTIATE_TEST_SUITE_P(
     Variants, ContactBox,
     ::testing::Values(Variant{"planar", "[contact]\n"}, Variant{"axisymmetric", "[contact]\n"},
                       Variant{"planar", "[contact]\nfriction = 0.3\n"},
-                      Variant{"axisymmetric", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n"}),
+                      Variant{"axisymmetric", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n"},
+                      // The re-projected half-step velocity rebooks the contact's energy terms.
+                      Variant{"planar", "[contact]\nfriction = 0.3\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+                      Variant{"axisymmetric", "[contact]\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+                      Variant{"planar", "[contact]\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+                      Variant{"planar", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 /// Two steel blocks 0.5 cm long meeting at x = 1 with +-10 m/s (uniaxial strain).

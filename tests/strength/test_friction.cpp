@@ -55,8 +55,8 @@ struct Outcome {
   long sliding_nodes = 0, sticking_nodes = 0, violations = 0;
 };
 
-Outcome run(double mu, int steps) {
-  const auto scene = testing::scene_from_text(sliding_block(mu));
+Outcome run(double mu, int steps, const std::vector<std::string>& overrides = {}) {
+  const auto scene = testing::scene_from_text(sliding_block(mu), overrides);
   Simulation sim(scene);
   seed_particles(sim);
   const auto start = conserved_sums(sim.particles, 1).back();
@@ -125,6 +125,18 @@ TEST(WallFriction, CoulombLawAtEveryNodeAndTheEnergyBalanceCloses) {
             << o.energy_drift << ", tangential impulse / (mu * pushing normal impulse) "
             << o.impulse_x / (mu * o.sum_jn_pushing) << ", sliding/sticking node-steps " << o.sliding_nodes << "/"
             << o.sticking_nodes << "\n";
+}
+
+TEST(WallFriction, EnergyBalanceClosesWithTheReprojectedHalfStep) {
+  // numerics.half_step_velocity = "reprojected" rebooks friction's energy with v_hat
+  // (stages/reprojection.cpp): the balance must still close and fixed walls do no other work.
+  const auto o = run(0.3, 300, {"numerics.half_step_velocity=reprojected"});
+  EXPECT_EQ(o.violations, 0);
+  EXPECT_LT(o.friction_work, -1e-3 * o.kinetic0);
+  EXPECT_NEAR(o.boundary_work, o.friction_work, 1e-13 * o.kinetic0);
+  EXPECT_LE(std::abs(o.energy_drift), 1e-12);
+  std::cout << "[ measured ] mu 0.3, reprojected half step: friction work " << o.friction_work / o.kinetic0
+            << " of K0, energy drift " << o.energy_drift << "\n";
 }
 
 TEST(WallFriction, FreeSlipByDefaultHasNoTangentialImpulse) {

@@ -139,7 +139,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{"planar", true, {}},
                       Variant{"planar", false,
                               {"materials.0.strength.lambda1=\"1e4 Pa*s\"", "materials.1.strength.lambda2=\"1e4 Pa*s\""}},
-                      Variant{"planar", false, {"numerics.time_centred_pressure=false"}}),
+                      Variant{"planar", false, {"numerics.time_centred_pressure=false"}},
+                      Variant{"planar", false, {"numerics.half_step_velocity=reprojected"}}, Variant{"axisymmetric", false, {"numerics.half_step_velocity=reprojected"}},
+                      Variant{"planar", true, {"numerics.half_step_velocity=reprojected"}}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 }  // namespace

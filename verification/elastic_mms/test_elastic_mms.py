@@ -55,6 +55,7 @@ VISCOSITY = ["viscosity.linear=0.2", "viscosity.quadratic=2.0"]
 TIME = {"quick": (16, (0.8, 0.4, 0.2, 0.1), 0.0125), "full": (64, (0.8, 0.4, 0.2, 0.1), 0.025)}
 TIME_ORDER_GATE = 1.8
 FIRST_ORDER = ["numerics.time_centred_pressure=false"]
+REPROJECTED = ["numerics.half_step_velocity=reprojected"]
 
 _root = {}
 _cache = {}
@@ -255,10 +256,10 @@ def test_wall_effect_goes_with_domains_inside_the_walls():
     assert all(ok), d
 
 
-def _time_errors(tier, sets=(), cells=None):
+def _time_errors(tier, sets=(), cells=None, tag=None):
     cells = cells or TIME[tier][0]
     _, cfls, ref_cfl = TIME[tier]
-    tag = "time" + ("_first_order" if sets else "") + ("" if cells == TIME[tier][0] else f"_{cells}")
+    tag = (tag or "time" + ("_first_order" if sets else "")) + ("" if cells == TIME[tier][0] else f"_{cells}")
 
     def fields(c):
         run = _run(cells, sets=[f"run.cfl={c}", *sets], tag=f"{tag}_{tier}_cfl{c}")
@@ -346,6 +347,20 @@ def test_time_error_first_order_part_is_dt_h2():
             CASE.metric(f"time_fit_{field}_dt1_{cells}", b, rtol=1e-6, doc=f"first-order coefficient (per cfl), {cells} cells")
         ok &= CASE.gate(f"time error's first-order part falls with h, 16 -> 32 cells, {field} (exponent)", slope,
                         ">=", 2.5, "O(dt h^2): vanishes at fixed cfl faster than the space error")
+    assert ok
+
+
+@pytest.mark.quick
+def test_time_order_with_the_reprojected_half_step():
+    """numerics.half_step_velocity = "reprojected" (stages/reprojection.cpp) takes the O(dt h^2)
+    term away: the fixed-grid time order must reach the gate (measured 2.00, 1.98, 2.02 velocity,
+    2.00, 2.02, 2.02 stress at 16 cells), with the energy still closed in every run (_run)."""
+    errs = _time_errors("quick", REPROJECTED, tag="time_reprojected")
+    ok = True
+    for field, e in errs.items():
+        for c, o in zip(TIME["quick"][1][1:], em.orders(e)):
+            ok &= CASE.gate(f"reprojected half step: time order {field}, cfl {2 * c} -> {c}", o, ">=",
+                            TIME_ORDER_GATE, "no O(dt h^2) term left")
     assert ok
 
 
