@@ -121,6 +121,53 @@ radius = 0.2
   EXPECT_LE(std::abs(end.total_energy() - start.total_energy()) / start.total_energy(), 1e-12);
 }
 
+// A piston drives a shock into gas; the piston's work is the only ledger term. Both half-step
+// velocities must close the balance; the re-projected one needs the held components exactly as
+// advance_nodes held them, after the face has moved (stages/constraints.hpp held_bits).
+TEST(PistonWork, EnergyBalanceClosesForBothHalfStepVelocities) {
+  const std::string text = R"([run]
+end_time = 0.2
+[grid]
+x_min = 0.0
+x_max = 1.0
+y_min = 0.0
+y_max = 0.0625
+cell = 0.015625
+[boundaries]
+x_min = "piston"
+x_min_velocity = 0.5
+[[materials]]
+name = "gas"
+[materials.eos]
+type = "ideal_gas"
+[[bodies]]
+material = "gas"
+density = 1.0
+pressure = 1.0
+[bodies.shape]
+type = "rectangle"
+x_min = 0.0
+x_max = 1.0
+y_min = 0.0
+y_max = 0.0625
+)";
+  for (const std::string mode : {"grid", "reprojected"}) {
+    const auto scene = testing::scene_from_text(text, {"numerics.half_step_velocity=" + mode});
+    Simulation sim(scene);
+    seed_particles(sim);
+    const auto start = conserved_sums(sim.particles, 1).back();
+    testing::advance(sim, 150);
+    const auto end = conserved_sums(sim.particles, 1).back();
+    const double work = sim.ledger.boundary_work;
+    EXPECT_GT(work, 0.05 * start.total_energy()) << mode;  // the piston did work
+    const double drift = std::abs(end.total_energy() - start.total_energy() - work) / start.total_energy();
+    EXPECT_LE(drift, 1e-12) << mode;
+    if (mode == "reprojected") EXPECT_EQ(sim.ledger.transfer_mismatch, 0.0);
+    std::cout << "[ measured ] piston, half step " << mode << ": work / E0 " << work / start.total_energy()
+              << ", energy drift " << drift << "\n";
+  }
+}
+
 TEST(Determinism, SameInputSameThreadsSameBits) {
   const auto scene = testing::scene_from_text(testing::colliding_box_scene("planar"));
   auto run = [&] {
