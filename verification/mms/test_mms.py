@@ -80,6 +80,11 @@ for _g in GEOMETRIES:
     for _c in TIME_CFL + (TIME_REF_CFL,):
         runs.register(_name(_g, TIME_CELLS, "time", f"_cfl{_c}"), _scene(_g),
                       sets=_cell_set(TIME_CELLS) + [f"run.cfl={_c}"])
+# The axisymmetric time study again with numerics.half_step_velocity = "reprojected" (docs/scheme.md).
+REPROJECTED = ["numerics.half_step_velocity=reprojected"]
+for _c in TIME_CFL + (TIME_REF_CFL,):
+    runs.register(_name("axisymmetric", TIME_CELLS, "time_reprojected", f"_cfl{_c}"), _scene("axisymmetric"),
+                  sets=_cell_set(TIME_CELLS) + [f"run.cfl={_c}"] + REPROJECTED)
 
 
 def _amplitude(sets):
@@ -259,15 +264,15 @@ def test_axis_layer_is_what_the_readme_says():
     assert all(ok), worst
 
 
-def _time_study(geometry, as_gate=True):
-    ref = last_snapshot(runs.get(_name(geometry, TIME_CELLS, "time", f"_cfl{TIME_REF_CFL}")).check_ok().out)
+def _time_study(geometry, as_gate=True, variant="time"):
+    ref = last_snapshot(runs.get(_name(geometry, TIME_CELLS, variant, f"_cfl{TIME_REF_CFL}")).check_ok().out)
     order = np.argsort(ref["id"])
     grid = NodeGrid(0.0, 0.0, 1.0 / TIME_CELLS, TIME_CELLS, TIME_CELLS)
     inner = (slice(grid.ghost + 1, grid.ghost + TIME_CELLS),) * 2
     ref_node = grid.project_velocity(ref)[1][inner]
     errs = {"velocity": [], "density": [], "energy": [], "node_velocity": []}
     for c in TIME_CFL:
-        run = runs.get(_name(geometry, TIME_CELLS, "time", f"_cfl{c}")).check_ok()
+        run = runs.get(_name(geometry, TIME_CELLS, variant, f"_cfl{c}")).check_ok()
         CASE.run_info(run)
         s = last_snapshot(run.out)
         o = np.argsort(s["id"])
@@ -278,14 +283,14 @@ def _time_study(geometry, as_gate=True):
     ok = True
     for field, e in errs.items():
         orders = mms.orders(e)
-        print(f"time {geometry} {field}: " + " ".join(f"{v:.3e}" for v in e) + "  orders " +
+        print(f"{variant} {geometry} {field}: " + " ".join(f"{v:.3e}" for v in e) + "  orders " +
               " ".join(f"{o:.2f}" for o in orders))
-        CASE.series(f"time_convergence_{geometry}_{field}", list(TIME_CFL), e, "cfl (dt / dt_cfl=1)",
+        CASE.series(f"{variant}_convergence_{geometry}_{field}", list(TIME_CFL), e, "cfl (dt / dt_cfl=1)",
                     f"L1 difference from cfl {TIME_REF_CFL}", "convergence", label=f"{field}")
         for c, o in zip(TIME_CFL[1:], orders):
-            CASE.metric(f"time_{geometry}_{field}_order_cfl{c}", o,
+            CASE.metric(f"{variant}_{geometry}_{field}_order_cfl{c}", o,
                         doc=f"time order of {field} at {TIME_CELLS} cells, cfl {2 * c} -> {c}")
-            ok &= _check(f"{geometry} time order {field}, cfl {2 * c} -> {c}", o, ">=", TIME_ORDER_GATE,
+            ok &= _check(f"{geometry} {variant} order {field}, cfl {2 * c} -> {c}", o, ">=", TIME_ORDER_GATE,
                          "issue gate; planar measured 2.05-2.97", as_gate)
     return ok
 
@@ -298,6 +303,13 @@ def test_time_order_planar():
                    "error concentrates in the axis layer too")
 def test_time_order_axisymmetric():
     assert _time_study("axisymmetric", as_gate=False)
+
+
+def test_time_order_axisymmetric_with_the_reprojected_half_step():
+    """The option numerics.half_step_velocity = "reprojected" takes away the O(dt h^2) term of the
+    grid midpoint (docs/scheme.md): the axisymmetric time order reaches the gate (measured 2.09,
+    1.92, 1.87 particle velocity; 2.10, 1.98, 1.93 node velocity), where the default does not."""
+    assert _time_study("axisymmetric", variant="time_reprojected"), "reprojected axisymmetric time order below the gate"
 
 
 def test_particle_density_and_energy_are_first_order_cell_aggregates_second():
