@@ -18,11 +18,17 @@ done once per session however many tests look at it.
 
 Output folders live under ``$INCHM_VV_OUT`` if set (kept after the session,
 for inspection), else under a temporary folder removed at the end.
+
+With ``$INCHM_VV_REUSE=1`` a run whose folder already holds a finished run of the same scene,
+overrides and thread count is read instead of run again (re-blessing or re-reporting the long
+full tier; the summary keeps the revision that made it).
 """
 
 from __future__ import annotations
 
+import json
 import os
+import re
 import shutil
 import tempfile
 import threading
@@ -117,8 +123,31 @@ def _workers() -> int:
         return 2
 
 
+def _reusable(spec: Spec, out: Path):
+    """With INCHM_VV_REUSE=1: the finished folder of this very run (status ok, the same scene
+    and the same --set overrides, as effective_scene.toml records them), else None. For
+    re-blessing or re-reporting long full-tier runs without running them again; the revision
+    that made them stays in their summary.json."""
+    if os.environ.get("INCHM_VV_REUSE") != "1":
+        return None
+    try:
+        summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+        text = (out / "effective_scene.toml").read_text(encoding="utf-8")
+    except (OSError, ValueError):
+        return None
+    overrides = re.findall(r"^# override: --set (.*)$", text, flags=re.M)
+    same_scene = Path(summary.get("scene", "")).resolve() == Path(spec.scene).resolve()
+    if (summary.get("status") != "ok" or not same_scene or overrides != list(spec.sets)
+            or summary.get("threads") != spec.threads):
+        return None
+    return Run(spec.name, out, 0, "", "", float(summary.get("wall_seconds", 0.0)), spec.sets)
+
+
 def _execute(spec: Spec) -> Run:
     out = _root_dir() / spec.name
+    reused = _reusable(spec, out)
+    if reused is not None:
+        return reused
     if out.exists():
         shutil.rmtree(out)
     start = time.monotonic()
