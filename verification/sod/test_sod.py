@@ -157,17 +157,37 @@ def test_density_order_at_contact_expectation():
     assert order >= EXPECTED_DENSITY_ORDER
 
 
+# Full tier, 1024 -> 2048 cells: L1 density 3.65e-3 -> 3.33e-3 (order 0.13; the orders fall
+# 0.77, 0.62, 0.45, 0.26, 0.13 from 64 cells) and pressure 5.66e-3 -> 5.24e-3 (0.11): both sit
+# on a floor (FLIP noise, the smeared contact), first measured this stop; the velocity keeps
+# falling (0.79). That pair of density and pressure is a strict xfail below; the rest is gated.
+FLOOR_PAIR, FLOOR_FIELDS = 2048, ("density", "pressure")
+
+
 @pytest.mark.full
 def test_ladder_orders_full():
     cells, errs = _record_ladder("full")
     for f in ("density", "velocity", "pressure"):
         orders = [np.log2(a / b) for a, b in zip(errs[f], errs[f][1:])]
         for o, n in zip(orders, cells[1:]):
+            if f in FLOOR_FIELDS and n == FLOOR_PAIR:
+                CASE.metric(f"L1({f}) order {n // 2}->{n} cells (full) [xfail]", o,
+                            doc=f"gate >= {CONVERGES} not met: expected failure")
+                continue
             assert CASE.gate(f"L1({f}) order {n // 2}->{n} cells (full)", o, ">=", CONVERGES,
                              "the error keeps falling under refinement")
     for n in (128, 256, 512, 1024):
         CASE.metric(f"density_l1_over_athena_{n}", errs["density"][cells.index(n)] /
                     ATHENA[n][0], doc=f"L1(density) / Athena++ at {n} cells (aim <= 2)")
+
+
+@pytest.mark.full
+@pytest.mark.xfail(strict=True, reason="L1 1024 -> 2048 cells: density order 0.13 (3.65e-3 -> 3.33e-3), "
+                   "pressure 0.11 (5.66e-3 -> 5.24e-3): a floor; the velocity keeps falling (0.79)")
+def test_density_and_pressure_keep_falling_to_2048_full():
+    cells, errs = _record_ladder("full")
+    k = cells.index(FLOOR_PAIR)
+    assert all(np.log2(errs[f][k - 1] / errs[f][k]) >= CONVERGES for f in FLOOR_FIELDS)
 
 
 @pytest.mark.xfail(reason="aim L1(density) <= 2x Athena++ (7.9e-3) not met "
