@@ -204,8 +204,9 @@ const BlockSpec& rod_impact() {
 const BlockSpec& contact() {
   static const BlockSpec s{"contact",
       "Contact between bodies (M6). With this block every body moves on its own velocity field on the "
-      "grid; where two or more bodies share a node, the normal of their interface comes from the "
-      "bodies' mass gradients and approaching normal velocities are made equal (momentum-conserving), "
+      "grid; where two or more bodies share a node and their particle domains touch (gap_check), the normal "
+      "of their interface comes from the bodies' mass gradients and approaching normal velocities are made "
+      "equal (momentum-conserving), "
       "so bodies can slide and separate. Absent: all bodies share one velocity field (they stick).",
       {q("friction", "0", units::dimensionless(),
          "Coulomb coefficient between bodies (0 = free slip): the tangential velocity change is at most "
