@@ -123,31 +123,31 @@ def _workers() -> int:
         return 2
 
 
-def _reusable(spec: Spec, out: Path):
-    """With INCHM_VV_REUSE=1: the finished folder of this very run (status ok, the same scene
-    and the same --set overrides, as effective_scene.toml records them), else None. For
-    re-blessing or re-reporting long full-tier runs without running them again; the revision
-    that made them stays in their summary.json."""
-    if os.environ.get("INCHM_VV_REUSE") != "1":
-        return None
+def finished_run(name: str, out: Path, sets: Sequence[str], scene=None, threads=None) -> Optional[Run]:
+    """The finished run in folder ``out`` if it is this run: status ok and the same --set
+    overrides (as effective_scene.toml records them), and, where given, the same scene and
+    thread count; else None. The revision that made it stays in its summary.json."""
     try:
         summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
         text = (out / "effective_scene.toml").read_text(encoding="utf-8")
     except (OSError, ValueError):
         return None
     overrides = re.findall(r"^# override: --set (.*)$", text, flags=re.M)
-    same_scene = Path(summary.get("scene", "")).resolve() == Path(spec.scene).resolve()
-    if (summary.get("status") != "ok" or not same_scene or overrides != list(spec.sets)
-            or summary.get("threads") != spec.threads):
+    if summary.get("status") != "ok" or overrides != list(sets):
         return None
-    return Run(spec.name, out, 0, "", "", float(summary.get("wall_seconds", 0.0)), spec.sets)
+    if scene is not None and Path(summary.get("scene", "")).resolve() != Path(scene).resolve():
+        return None
+    if threads is not None and summary.get("threads") != threads:
+        return None
+    return Run(name, out, 0, "", "", float(summary.get("wall_seconds", 0.0)), list(sets))
 
 
 def _execute(spec: Spec) -> Run:
     out = _root_dir() / spec.name
-    reused = _reusable(spec, out)
-    if reused is not None:
-        return reused
+    if os.environ.get("INCHM_VV_REUSE") == "1":  # re-blessing or re-reporting the long full tier
+        reused = finished_run(spec.name, out, spec.sets, spec.scene, spec.threads)
+        if reused is not None:
+            return reused
     if out.exists():
         shutil.rmtree(out)
     start = time.monotonic()

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from pathlib import Path
 
 import numpy as np
@@ -118,16 +117,7 @@ def _reusable(name, sets):
     base = os.environ.get("INCHM_VV_OUT")
     if os.environ.get("INCHM_TAYLOR_REUSE") not in ("1", "only") or not base:
         return None
-    out = Path(base) / name
-    try:
-        summary = read_summary(out)
-        text = (out / "effective_scene.toml").read_text(encoding="utf-8")
-    except (OSError, ValueError):
-        return None
-    overrides = re.findall(r"^# override: --set (.*)$", text, flags=re.M)
-    if summary.get("status") != "ok" or overrides != list(sets):
-        return None
-    return runs.Run(name, out, 0, "", "", float(summary["wall_seconds"]), list(sets))
+    return runs.finished_run(name, Path(base) / name, sets)
 
 
 def declare(material, v0, cell, variant, tier):
