@@ -350,15 +350,24 @@ def _orders_full():
 # Spherical (full tier), measured after the axis fix (torus-volume radial weights): the L1 of
 # the cell density falls at order 0.18 (0.04 -> 0.02) and 0.28 (0.02 -> 0.01), just under the
 # 0.3 floor; the peak deficit at 0.70, 0.45. The same core (test_central_pressure, the runaway
-# volumes) sits in that L1. An expected failure, recorded as metrics, not gates.
+# volumes) sits in that L1. The peak deficit stays gated; the L1 pair is a strict xfail,
+# recorded as metrics, not gates.
 @pytest.mark.full
-@pytest.mark.xfail(reason="spherical L1 cell density order 0.02 -> 0.01 is 0.28 (< 0.3) since the axis fix; "
-                   "peak deficit 0.45 holds", strict=True)
 def test_ladder_orders_full_spherical():
-    pairs = _gated_orders(_orders_full(), "spherical")
+    pairs = [(n, o) for n, o in _gated_orders(_orders_full(), "spherical") if n.startswith("spherical " + LABELS["peak_deficit"])]
+    assert pairs
+    assert all([CASE.gate(n + " (full)", o, ">=", ORDER_MIN, "the error keeps falling in the asymptotic range (expected ~1)")
+                for n, o in pairs])
+
+
+@pytest.mark.full
+@pytest.mark.xfail(reason="spherical L1 cell density order 0.02 -> 0.01 is 0.28 (< 0.3) since the axis fix",
+                   strict=True)
+def test_l1_cells_order_full_spherical():
+    pairs = [(n, o) for n, o in _gated_orders(_orders_full(), "spherical") if n.startswith("spherical " + LABELS["l1_cells"])]
     for name, o in pairs:
         CASE.metric(name.replace(" ", "_") + "_full", o, doc="observed order (xfail test)")
-    assert all(o >= ORDER_MIN for _, o in pairs), pairs
+    assert pairs and all(o >= ORDER_MIN for _, o in pairs), pairs
 
 
 # Cylindrical h = 0.01 -> 0.005 (full tier): the L1 of the cell density RISES (0.174 ->
