@@ -144,13 +144,22 @@ inline int radial_weights_1d(double yp, double l, double y0, double h, int& firs
   return count;
 }
 
-/// Cached 1D weights of every particle for the current step (structure of arrays).
+/// The 1D weights of one particle for the current step.
+struct ShapeWeights {
+  std::int32_t first_i = 0, first_j = 0;  ///< first node index per direction
+  std::uint8_t count_i = 0, count_j = 0;  ///< nodes per direction
+  std::array<double, kMaxNodes1d> wx{}, dwx{}, wy{}, dwy{};  ///< zero past each count; dw in [1/cm]
+  std::array<double, kMaxNodes1d> wy_area{};  ///< area-averaged y weights (the hoop term; = wy when planar)
+};
+
+/// Cached weights of every particle, one record per particle. A record rather than an array
+/// per quantity: every stage reads all of a particle's weights together, and each array is one
+/// more memory stream in loops that already stream a dozen particle fields; measured on this
+/// 2-core machine, a loop's throughput collapses beyond ~16 concurrent streams.
 struct ShapeCache {
-  std::vector<std::int32_t> first_i, first_j;  ///< first node index per direction
-  std::vector<std::uint8_t> count_i, count_j;  ///< nodes per direction
-  std::vector<double> wx, dwx, wy, dwy;        ///< kMaxNodes1d entries per particle; dw in [1/cm]
-  std::vector<double> wy_area;                 ///< area-averaged y weights (the hoop term; = wy when planar)
-  void resize(std::size_t n);
+  std::vector<ShapeWeights> of;
+  const ShapeWeights& operator[](std::size_t p) const { return of[p]; }
+  void resize(std::size_t n) { of.resize(n); }
 };
 
 }  // namespace inchm

@@ -6,62 +6,51 @@
 #include "shape/shape_functions.hpp"
 
 namespace inchm {
+namespace detail {
+
+/// g(node, a, b) for the nodes (first_i + a, first_j + b), a < ni, b < nj, row by row.
+template <int NI, int NJ, class G>
+inline void visit_rows(const Grid& grid, const ShapeWeights& c, int ni, int nj, G&& g) {
+  const int na = NI > 0 ? NI : ni, nb = NJ > 0 ? NJ : nj;
+  for (int b = 0; b < nb; ++b) {
+    const std::size_t row = grid.index(c.first_i, c.first_j + b);
+    for (int a = 0; a < na; ++a) g(row + a, a, b);
+  }
+}
+
+/// The stencil's nodes with compile-time trip counts for the usual sizes. A GIMP domain of at
+/// most one cell's width touches 2 or 3 nodes per direction, about half the particles each once
+/// they move off their start positions (measured on the Taylor bar: 2.5 per direction on
+/// average); visiting the 3 x 3 zero-padded block for all of them did 44 % more node work.
+/// The sums are those of the padded loop (its extra terms are exact zeros).
+template <class G>
+inline void visit_stencil(const Grid& grid, const ShapeWeights& c, G&& g) {
+  const int ni = c.count_i, nj = c.count_j;
+  if (ni == 3 && nj == 3) return visit_rows<3, 3>(grid, c, ni, nj, g);
+  if (ni == 2 && nj == 3) return visit_rows<2, 3>(grid, c, ni, nj, g);
+  if (ni == 3 && nj == 2) return visit_rows<3, 2>(grid, c, ni, nj, g);
+  if (ni == 2 && nj == 2) return visit_rows<2, 2>(grid, c, ni, nj, g);
+  visit_rows<0, 0>(grid, c, ni, nj, g);  // folded at a face (1) or a stretched domain (4)
+}
+
+}  // namespace detail
 
 /// f(node, S_ip, dS_ip/dx, dS_ip/dy) for every node of particle p's stencil.
-/// Fast path: nearly every particle touches at most 3 x 3 nodes; a fixed-size loop over zero-
-/// padded weights (the cache stores zeros past each count, and the grid keeps enough ghost
-/// layers for the padded index) lets the compiler unroll it.
 template <class F>
 inline void for_each_node(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
-  const std::size_t o = p * kMaxNodes1d;
-  const int i0 = sc.first_i[p], j0 = sc.first_j[p];
-  const int ni = sc.count_i[p], nj = sc.count_j[p];
-  if (ni <= 3 && nj <= 3) {
-    for (int b = 0; b < 3; ++b) {
-      const double wy = sc.wy[o + b], dwy = sc.dwy[o + b];
-      const std::size_t row = grid.index(i0, j0 + b);
-      for (int a = 0; a < 3; ++a) {
-        const double wx = sc.wx[o + a], dwx = sc.dwx[o + a];
-        f(row + a, wx * wy, dwx * wy, wx * dwy);
-      }
-    }
-    return;
-  }
-  for (int b = 0; b < nj; ++b) {
-    const double wy = sc.wy[o + b], dwy = sc.dwy[o + b];
-    const std::size_t row = grid.index(i0, j0 + b);
-    for (int a = 0; a < ni; ++a) {
-      const double wx = sc.wx[o + a], dwx = sc.dwx[o + a];
-      f(row + a, wx * wy, dwx * wy, wx * dwy);
-    }
-  }
+  const ShapeWeights& c = sc[p];
+  detail::visit_stencil(grid, c, [&](std::size_t i, int a, int b) {
+    f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]);
+  });
 }
 
 /// f(node, S_ip, dS/dx, dS/dy, A_ip): A_ip the area-averaged weight, for hoop terms (= S_ip when planar).
 template <class F>
 inline void for_each_node_hoop(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
-  const std::size_t o = p * kMaxNodes1d;
-  const int i0 = sc.first_i[p], j0 = sc.first_j[p];
-  const int ni = sc.count_i[p], nj = sc.count_j[p];
-  if (ni <= 3 && nj <= 3) {  // fast path, as in for_each_node
-    for (int b = 0; b < 3; ++b) {
-      const double wy = sc.wy[o + b], dwy = sc.dwy[o + b], wa = sc.wy_area[o + b];
-      const std::size_t row = grid.index(i0, j0 + b);
-      for (int a = 0; a < 3; ++a) {
-        const double wx = sc.wx[o + a], dwx = sc.dwx[o + a];
-        f(row + a, wx * wy, dwx * wy, wx * dwy, wx * wa);
-      }
-    }
-    return;
-  }
-  for (int b = 0; b < nj; ++b) {
-    const double wy = sc.wy[o + b], dwy = sc.dwy[o + b], wa = sc.wy_area[o + b];
-    const std::size_t row = grid.index(i0, j0 + b);
-    for (int a = 0; a < ni; ++a) {
-      const double wx = sc.wx[o + a], dwx = sc.dwx[o + a];
-      f(row + a, wx * wy, dwx * wy, wx * dwy, wx * wa);
-    }
-  }
+  const ShapeWeights& c = sc[p];
+  detail::visit_stencil(grid, c, [&](std::size_t i, int a, int b) {
+    f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b], c.wx[a] * c.wy_area[b]);
+  });
 }
 
 }  // namespace inchm

@@ -93,14 +93,15 @@ void locate_particles(Simulation& sim) {
   for (std::size_t p = 0; p < n; ++p) {
     std::array<double, kMaxNodes1d> w, dw;
     int first = 0;
-    const std::size_t o = p * kMaxNodes1d;
+    ShapeWeights& c = sc.of[p];
     int count = shape_weights_1d(kind, ps.x[p], ps.half_x[p], g.x_min(), g.h(), first, w, dw, exact_edges);
     // The stencil fast path reads 3 nodes even when count is 2.
     const bool bad_x = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_x() + Grid::kGhost;
     fold_onto_faces(fold_x, first, count, w, dw, nullptr);
-    sc.first_i[p] = first;
-    sc.count_i[p] = static_cast<std::uint8_t>(count);
-    for (int k = 0; k < kMaxNodes1d; ++k) sc.wx[o + k] = w[k], sc.dwx[o + k] = dw[k];
+    c.first_i = first;
+    c.count_i = static_cast<std::uint8_t>(count);
+    c.wx = w;
+    c.dwx = dw;
     std::array<double, kMaxNodes1d> wa;
     if (sim.geometry.axisymmetric() && kind == ShapeKind::Gimp) {  // volume-averaged radial weights
       count = radial_weights_1d(ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw, wa);
@@ -110,10 +111,11 @@ void locate_particles(Simulation& sim) {
     }
     const bool bad_y = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_y() + Grid::kGhost;
     fold_onto_faces(fold_y, first, count, w, dw, &wa);
-    for (int k = 0; k < kMaxNodes1d; ++k) sc.wy_area[o + k] = wa[k];
-    sc.first_j[p] = fields ? first + ps.field[p] * rows : first;
-    sc.count_j[p] = static_cast<std::uint8_t>(count);
-    for (int k = 0; k < kMaxNodes1d; ++k) sc.wy[o + k] = w[k], sc.dwy[o + k] = dw[k];
+    c.wy_area = wa;
+    c.first_j = fields ? first + ps.field[p] * rows : first;
+    c.count_j = static_cast<std::uint8_t>(count);
+    c.wy = w;
+    c.dwy = dw;
     if (bad_x || bad_y || !std::isfinite(ps.x[p]) || !std::isfinite(ps.y[p])) outside = std::max(outside, static_cast<long>(p));
   }
   if (outside >= 0) {
