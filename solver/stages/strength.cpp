@@ -3,8 +3,12 @@
 #include "stages/strength.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <tuple>
+#include <type_traits>
 
+#include "core/lanes.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
 #include "stages/stencil.hpp"
@@ -31,6 +35,29 @@ inline VelocityGradient gradient_at(const Simulation& sim, std::size_t p, const 
   return l;
 }
 
+/// body(p) for a material's particles two at a time (p a std::array of 2 indices; the last one
+/// alone when the count is odd), so pointwise kernels run on Pair lanes (core/lanes.hpp).
+template <class Body>
+void for_particle_pairs(const std::vector<std::int32_t>& idx, Body&& body) {
+  const std::size_t n = idx.size(), pairs = n / 2;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < pairs; ++k)
+    body(std::array<std::size_t, 2>{static_cast<std::size_t>(idx[2 * k]), static_cast<std::size_t>(idx[2 * k + 1])});
+  if (n % 2 == 1) body(std::array<std::size_t, 1>{static_cast<std::size_t>(idx[n - 1])});
+}
+
+/// gradient_at for N particles, one per lane.
+template <std::size_t N>
+VelocityGradientOf<Lanes<N>> gradients_at(const Simulation& sim, const std::array<std::size_t, N>& p,
+                                           const std::vector<double>& vx, const std::vector<double>& vy) {
+  if constexpr (N == 1) {
+    return gradient_at(sim, p[0], vx, vy);
+  } else {
+    const VelocityGradient a = gradient_at(sim, p[0], vx, vy), b = gradient_at(sim, p[1], vx, vy);
+    return {Pair{a.xx, b.xx}, Pair{a.xy, b.xy}, Pair{a.yx, b.yx}, Pair{a.yy, b.yy}, Pair{a.tt, b.tt}};
+  }
+}
+
 /// S* for the force and the work. The grid's half-step arrays hold the constrained v^n here
 /// (pressure_at_n put them there), as for the divergence of the pressure predictor.
 void deviator_star(Simulation& sim, bool centred) {
@@ -41,31 +68,33 @@ void deviator_star(Simulation& sim, bool centred) {
   for (const auto& m : sim.materials) {
     if (!m.strength) continue;
     const double third_lambda1 = m.strength->lambda1() / 3.0, lambda2 = m.strength->lambda2();
-    const auto& idx = m.particles;
-    const std::size_t n = idx.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto p = static_cast<std::size_t>(idx[k]);
-      const VelocityGradient l = gradient_at(sim, p, vx, vy);
-      Deviator s{ps.dev_xx[p], ps.dev_yy[p], ps.dev_xy[p]};
+    for_particle_pairs(m.particles, [&](const auto& p) {
+      constexpr std::size_t N = std::tuple_size_v<std::decay_t<decltype(p)>>;
+      using T = Lanes<N>;
+      const VelocityGradientOf<T> l = gradients_at<N>(sim, p, vx, vy);
+      DeviatorOf<T> s{load<N>(ps.dev_xx.data(), p), load<N>(ps.dev_yy.data(), p), load<N>(ps.dev_xy.data(), p)};
       // M14 bulk viscous stress (tension positive) lambda1/3 div v, as a pressure: dissipative.
-      const double pv = -third_lambda1 * ps.div_n[p];
-      ps.visc_q[p] += pv;
+      const T div = load<N>(ps.div_n.data(), p);
+      const T pv = -third_lambda1 * div;
+      store<N>(ps.visc_q.data(), p, load<N>(ps.visc_q.data(), p) + pv);
       if (centred) {
         // The predictor energy E* (predict_half_step did -(P + q) div) gets the deviatoric and
         // M14 work of the half step, so that P* sees the heating a solid's shear does.
-        ps.energy_work[p] += half_dt * (deviatoric_power(s, l) - pv * ps.div_n[p]) / ps.density[p];
-        advance_deviator(s, l, half_dt, ps.shear_modulus[p], ps.yield_stress[p]);  // S^{n+1/2}
+        store<N>(ps.energy_work.data(), p,
+                 load<N>(ps.energy_work.data(), p) +
+                     half_dt * (deviatoric_power(s, l) - pv * div) / load<N>(ps.density.data(), p));
+        advance_deviator(s, l, half_dt, load<N>(ps.shear_modulus.data(), p),
+                         load<N>(ps.yield_stress.data(), p));  // S^{n+1/2}
       } else {
-        ps.stress_half[p] += pv;  // the first-order variant has no EOS call after this
+        store<N>(ps.stress_half.data(), p, load<N>(ps.stress_half.data(), p) + pv);  // no EOS call after this
       }
       // M14 shear viscous stress lambda2 dev D: in force and work, not in the stored (elastic)
       // deviator and not limited by the yield surface.
-      const Deviator v = deviatoric_rate(l);
-      ps.dev_half_xx[p] = s.xx + lambda2 * v.xx;
-      ps.dev_half_yy[p] = s.yy + lambda2 * v.yy;
-      ps.dev_half_xy[p] = s.xy + lambda2 * v.xy;
-    }
+      const DeviatorOf<T> v = deviatoric_rate(l);
+      store<N>(ps.dev_half_xx.data(), p, s.xx + lambda2 * v.xx);
+      store<N>(ps.dev_half_yy.data(), p, s.yy + lambda2 * v.yy);
+      store<N>(ps.dev_half_xy.data(), p, s.xy + lambda2 * v.xy);
+    });
   }
 }
 
@@ -114,24 +143,26 @@ void update_deviator(Simulation& sim) {
   const auto& vy = sim.grid.half_y;
   for (const auto& m : sim.materials) {
     if (!m.strength) continue;
-    const auto& idx = m.particles;
-    const std::size_t n = idx.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto p = static_cast<std::size_t>(idx[k]);
-      const VelocityGradient l = gradient_at(sim, p, vx, vy);
+    for_particle_pairs(m.particles, [&](const auto& p) {
+      constexpr std::size_t N = std::tuple_size_v<std::decay_t<decltype(p)>>;
+      using T = Lanes<N>;
+      const VelocityGradientOf<T> l = gradients_at<N>(sim, p, vx, vy);
       // Work of the deviator with the operator, stress and velocity that moved the nodes:
       // m dE = dt V^n S* : D(v^{n+1/2}); the pressure part follows in update_particles.
-      const Deviator star{ps.dev_half_xx[p], ps.dev_half_yy[p], ps.dev_half_xy[p]};
-      ps.energy[p] += dt * ps.volume[p] * deviatoric_power(star, l) / ps.mass[p];
-      Deviator s{ps.dev_xx[p], ps.dev_yy[p], ps.dev_xy[p]};
-      const double plastic = advance_deviator(s, l, dt, ps.shear_modulus[p], ps.yield_stress[p]);
-      ps.dev_xx[p] = s.xx;
-      ps.dev_yy[p] = s.yy;
-      ps.dev_xy[p] = s.xy;
-      ps.plastic_strain[p] += plastic;
-      ps.plastic_strain_rate[p] = plastic / dt;
-    }
+      const DeviatorOf<T> star{load<N>(ps.dev_half_xx.data(), p), load<N>(ps.dev_half_yy.data(), p),
+                               load<N>(ps.dev_half_xy.data(), p)};
+      store<N>(ps.energy.data(), p,
+               load<N>(ps.energy.data(), p) +
+                   dt * load<N>(ps.volume.data(), p) * deviatoric_power(star, l) / load<N>(ps.mass.data(), p));
+      DeviatorOf<T> s{load<N>(ps.dev_xx.data(), p), load<N>(ps.dev_yy.data(), p), load<N>(ps.dev_xy.data(), p)};
+      const T plastic =
+          advance_deviator(s, l, dt, load<N>(ps.shear_modulus.data(), p), load<N>(ps.yield_stress.data(), p));
+      store<N>(ps.dev_xx.data(), p, s.xx);
+      store<N>(ps.dev_yy.data(), p, s.yy);
+      store<N>(ps.dev_xy.data(), p, s.xy);
+      store<N>(ps.plastic_strain.data(), p, load<N>(ps.plastic_strain.data(), p) + plastic);
+      store<N>(ps.plastic_strain_rate.data(), p, plastic / dt);
+    });
   }
 }
 

@@ -8,68 +8,100 @@
 /// axisymmetric geometry, z in planar plane strain). The deviator is traceless and every step
 /// below keeps it so (the Hooke increment is a deviator, the in-plane rotation keeps
 /// S_xx + S_yy, the return scales), so S_tt = -(S_xx + S_yy) is derived, not stored.
+///
+/// Written once over the value type T: `double` for one particle, `Pair` for two at once
+/// (core/lanes.hpp; the same IEEE operations lane by lane, so the same bits). Branches are
+/// selects for that reason; the stages run particles in pairs.
 
-#include <algorithm>
 #include <cmath>
+#include <type_traits>
+
+#include "core/lanes.hpp"
 
 namespace inchm {
 
 /// Stress deviator S [100 GPa]; tension positive.
-struct Deviator {
-  double xx = 0, yy = 0, xy = 0;
-  double tt() const { return -(xx + yy); }
+template <class T>
+struct DeviatorOf {
+  T xx{}, yy{}, xy{};
+  T tt() const { return -(xx + yy); }
 };
+using Deviator = DeviatorOf<double>;
 
 /// Velocity gradient at a particle: xx = du/dx, xy = du/dy, yx = dw/dx, yy = dw/dy, and the
 /// out-of-plane rate tt (w / y in axisymmetric geometry, 0 in planar) [1/us].
-struct VelocityGradient {
-  double xx = 0, xy = 0, yx = 0, yy = 0, tt = 0;
-  double divergence() const { return xx + yy + tt; }
+template <class T>
+struct VelocityGradientOf {
+  T xx{}, xy{}, yx{}, yy{}, tt{};
+  T divergence() const { return xx + yy + tt; }
 };
+using VelocityGradient = VelocityGradientOf<double>;
 
 /// S : S = S_xx^2 + S_yy^2 + S_tt^2 + 2 S_xy^2.
-inline double squared_norm(const Deviator& s) {
-  const double tt = s.tt();
+template <class T>
+inline T squared_norm(const DeviatorOf<T>& s) {
+  const T tt = s.tt();
   return s.xx * s.xx + s.yy * s.yy + tt * tt + 2.0 * s.xy * s.xy;
 }
 
 /// Stress power S : D (D the symmetric part of the gradient); S is traceless, so S : D =
 /// S : dev D.
-inline double deviatoric_power(const Deviator& s, const VelocityGradient& l) {
+template <class T>
+inline T deviatoric_power(const DeviatorOf<T>& s, const VelocityGradientOf<T>& l) {
   return s.xx * l.xx + s.yy * l.yy + s.xy * (l.xy + l.yx) + s.tt() * l.tt;
 }
 
 /// dev D, the deviatoric strain rate.
-inline Deviator deviatoric_rate(const VelocityGradient& l) {
-  const double third = l.divergence() / 3.0;
+template <class T>
+inline DeviatorOf<T> deviatoric_rate(const VelocityGradientOf<T>& l) {
+  const T third = l.divergence() / 3.0;
   return {l.xx - third, l.yy - third, 0.5 * (l.xy + l.yx)};
+}
+
+/// The rotation of `rotate` over dt: cos and sin of the Hughes–Winget angle.
+template <class T>
+struct Rotation {
+  T cc, ss, cs, cc_minus_ss;
+};
+
+template <class T>
+inline Rotation<T> rotation(const VelocityGradientOf<T>& l, double dt) {
+  const T b = 0.25 * dt * (l.xy - l.yx);  // dt Omega_xy / 2
+  const T inv = 1.0 / (1.0 + b * b);
+  const T c = (1.0 - b * b) * inv, sn = 2.0 * b * inv;  // cos and sin of the rotation
+  const T cc = c * c, ss = sn * sn, cs = c * sn;
+  return {cc, ss, cs, cc - ss};
+}
+
+template <class T>
+inline DeviatorOf<T> rotate(const DeviatorOf<T>& s, const Rotation<T>& r) {
+  return {r.cc * s.xx + 2.0 * r.cs * s.xy + r.ss * s.yy, r.ss * s.xx - 2.0 * r.cs * s.xy + r.cc * s.yy,
+          r.cs * (s.yy - s.xx) + r.cc_minus_ss * s.xy};
 }
 
 /// Rotation of S by the spin Omega_xy = (du/dy - dw/dx) / 2 over dt: S <- R S R^T with the
 /// Hughes–Winget rotation R = (I - dt Omega / 2)^-1 (I + dt Omega / 2). R is exactly
 /// orthogonal, so the invariants of S are kept to round-off however large the step; it is the
 /// Jaumann rate dS/dt = Omega S - S Omega to second order in dt.
-inline Deviator rotate(const Deviator& s, const VelocityGradient& l, double dt) {
-  const double b = 0.25 * dt * (l.xy - l.yx);  // dt Omega_xy / 2
-  const double inv = 1.0 / (1.0 + b * b);
-  const double c = (1.0 - b * b) * inv, sn = 2.0 * b * inv;  // cos and sin of the rotation
-  const double cc = c * c, ss = sn * sn, cs = c * sn;
-  return {cc * s.xx + 2.0 * cs * s.xy + ss * s.yy, ss * s.xx - 2.0 * cs * s.xy + cc * s.yy,
-          cs * (s.yy - s.xx) + (cc - ss) * s.xy};
+template <class T>
+inline DeviatorOf<T> rotate(const DeviatorOf<T>& s, const VelocityGradientOf<T>& l, double dt) {
+  return rotate(s, rotation(l, dt));
 }
 
 /// Radial return onto the von Mises surface S : S <= 2/3 Y^2. Returns the equivalent plastic
 /// strain increment (|S_trial| - |S|) / (sqrt(6) G), i.e. (sigma_eq,trial - Y) / (3 G).
-inline double radial_return(Deviator& s, double yield, double shear) {
-  const double j = squared_norm(s);
-  const double y = std::max(yield, 0.0);
-  if (j <= (2.0 / 3.0) * y * y) return 0.0;
-  const double norm = std::sqrt(j), target = std::sqrt(2.0 / 3.0) * y;
-  const double k = target / norm;
+template <class T>
+inline T radial_return(DeviatorOf<T>& s, std::type_identity_t<T> yield, std::type_identity_t<T> shear) {
+  const T j = squared_norm(s);
+  const T y = select(yield < 0.0, T{} + 0.0, yield);  // max(Y, 0)
+  const auto elastic = j <= (2.0 / 3.0) * y * y;
+  const T norm = lane_sqrt(j), target = std::sqrt(2.0 / 3.0) * y;
+  const T k = select(elastic, T{} + 1.0, target / norm);  // exactly 1 inside: S unchanged
   s.xx *= k;
   s.yy *= k;
   s.xy *= k;
-  return shear > 0.0 ? (norm - target) / (std::sqrt(6.0) * shear) : 0.0;
+  const T increment = select(shear > 0.0, (norm - target) / (std::sqrt(6.0) * shear), T{} + 0.0);
+  return select(elastic, T{} + 0.0, increment);
 }
 
 /// One Wilkins step of length dt: rotate by half the step, add 2 G dt dev D, rotate by the
@@ -77,15 +109,18 @@ inline double radial_return(Deviator& s, double yield, double shear) {
 /// in dt for a rotating, straining body (one full rotation before or after the increment is
 /// first order: measured on simple shear against S_xy = G sin(gamma), tests/strength/).
 /// Returns the equivalent plastic strain increment.
-inline double advance_deviator(Deviator& s, const VelocityGradient& l, double dt, double shear, double yield) {
+template <class T>
+inline T advance_deviator(DeviatorOf<T>& s, const VelocityGradientOf<T>& l, double dt, std::type_identity_t<T> shear,
+                          std::type_identity_t<T> yield) {
   const double half = 0.5 * dt;
-  s = rotate(s, l, half);
-  const Deviator d = deviatoric_rate(l);
-  const double g2 = 2.0 * shear * dt;
+  const Rotation<T> r = rotation(l, half);
+  s = rotate(s, r);
+  const DeviatorOf<T> d = deviatoric_rate(l);
+  const T g2 = 2.0 * shear * dt;
   s.xx += g2 * d.xx;
   s.yy += g2 * d.yy;
   s.xy += g2 * d.xy;
-  s = rotate(s, l, half);
+  s = rotate(s, r);
   return radial_return(s, yield, shear);
 }
 
