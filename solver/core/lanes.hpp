@@ -32,6 +32,12 @@ inline Pair lane_sqrt(Pair x) {
 #endif
 }
 
+/// Lane k of a value (k = 0 for a double), and of a comparison's result.
+inline double lane_of(double v, std::size_t) { return v; }
+inline double lane_of(Pair v, std::size_t k) { return v[k]; }
+inline bool lane_of(bool m, std::size_t) { return m; }
+inline bool lane_of(PairMask m, std::size_t k) { return m[k] != 0; }
+
 /// The value type of N particles at once (N = 1 or 2).
 template <int N>
 using Lanes = std::conditional_t<N == 2, Pair, double>;

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <tuple>
+#include <type_traits>
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/lanes.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
 #include "stages/stages.hpp"
@@ -27,73 +31,110 @@ void update_particles(Simulation& sim) {
   const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
   const std::size_t n = ps.size();
 
-  // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
-  const auto sums = parallel_sums<5>(n, [&](std::size_t p, std::array<double, 5>& acc) {
-    double vhx = 0, vhy = 0, div = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0;
-    double vhy_area = 0;
+  const bool axisymmetric = sim.geometry.axisymmetric();
+
+  // The node sums of one particle (its gather of v^{n+1/2}, dv and v^n).
+  struct Sums {
+    double vhx = 0, vhy = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0, vhy_area = 0;
+  };
+  auto gather = [&](std::size_t p) {
+    Sums r;
     for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy, double sa) {
-      vhy_area += sa * g.half_y[i];
-      vhx += s * g.half_x[i];
-      vhy += s * g.half_y[i];
-      lxx += g.half_x[i] * dx;
-      lyy += g.half_y[i] * dy;
-      dvx += s * g.delta_x[i];
-      dvy += s * g.delta_y[i];
-      dv2 += s * (g.delta_x[i] * g.delta_x[i] + g.delta_y[i] * g.delta_y[i]);
-      vnx += s * g.velocity_x[i];
-      vny += s * g.velocity_y[i];
+      r.vhy_area += sa * g.half_y[i];
+      r.vhx += s * g.half_x[i];
+      r.vhy += s * g.half_y[i];
+      r.lxx += g.half_x[i] * dx;
+      r.lyy += g.half_y[i] * dy;
+      r.dvx += s * g.delta_x[i];
+      r.dvy += s * g.delta_y[i];
+      r.dv2 += s * (g.delta_x[i] * g.delta_x[i] + g.delta_y[i] * g.delta_y[i]);
+      r.vnx += s * g.velocity_x[i];
+      r.vny += s * g.velocity_y[i];
     });
-    const double hoop_rate = sim.geometry.hoop(ps.y[p]) * vhy_area;
-    div = lxx + lyy + hoop_rate;
-    const double m = ps.mass[p];
+    return r;
+  };
+  // The update of N particles at once (N = 2: one per Pair lane, core/lanes.hpp; the same
+  // operations as one at a time, so the same bits); acc gets lane 0's terms, then lane 1's.
+  // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
+  auto update = [&](const auto& p, std::array<double, 5>& acc) {
+    constexpr std::size_t N = std::tuple_size_v<std::decay_t<decltype(p)>>;
+    using T = Lanes<N>;
+    std::array<Sums, N> sum;
+    for (std::size_t k = 0; k < N; ++k) sum[k] = gather(p[k]);
+    auto lanes = [&](double Sums::*field) {
+      if constexpr (N == 1)
+        return sum[0].*field;
+      else
+        return Pair{sum[0].*field, sum[1].*field};
+    };
+    const T vhx = lanes(&Sums::vhx), vhy = lanes(&Sums::vhy), lxx = lanes(&Sums::lxx), lyy = lanes(&Sums::lyy);
+    const T dvx = lanes(&Sums::dvx), dvy = lanes(&Sums::dvy), dv2 = lanes(&Sums::dv2);
+    const T vnx = lanes(&Sums::vnx), vny = lanes(&Sums::vny), vhy_area = lanes(&Sums::vhy_area);
+    const T y = load<N>(ps.y.data(), p);
+    const T hoop_rate = axisymmetric ? (1.0 / y) * vhy_area : 0.0 * vhy_area;  // geometry.hoop(y) * ...
+    const T div = lxx + lyy + hoop_rate;
+    const T m = load<N>(ps.mass.data(), p);
+    const T volume_n = load<N>(ps.volume.data(), p);
 
     // Work of the node forces on this particle, with the very operator that moved the nodes.
-    double e = ps.energy[p] - dt * ps.volume[p] * ps.stress_half[p] * div / m;
+    T e = load<N>(ps.energy.data(), p) - dt * volume_n * load<N>(ps.stress_half.data(), p) * div / m;
 
     // Velocity: FLIP increment, blended with PIC by (1 - alpha).
-    const double fx = ps.u[p] + dvx, fy = ps.w[p] + dvy;
-    const double px = vnx + dvx, py = vny + dvy;
-    const double ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
+    const T fx = load<N>(ps.u.data(), p) + dvx, fy = load<N>(ps.w.data(), p) + dvy;
+    const T px = vnx + dvx, py = vny + dvy;
+    const T ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
     // Kinetic energy the grid gained but the FLIP transfer did not give this particle
     // (sum_i S_ip |dv_i|^2 - |dv_p|^2 >= 0): returned to its internal energy.
-    const double mismatch = mismatch_to_internal ? 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy)) : 0.0;
-    const double smoothing = 0.5 * m * ((fx * fx + fy * fy) - (ux * ux + uy * uy));
+    const T mismatch = mismatch_to_internal ? 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy)) : T{} + 0.0;
+    const T smoothing = 0.5 * m * ((fx * fx + fy * fy) - (ux * ux + uy * uy));
     e += mismatch / m;
     if (smoothing_to_internal) e += smoothing / m;
-    acc[0] += mismatch;
-    acc[1] += smoothing;
-    if (e < 0.0) {
-      acc[2] += -e * m;
-      acc[3] += 1.0;
-      e = 0.0;
-    }
-    ps.energy[p] = e;
-    ps.u[p] = ux;
-    ps.w[p] = uy;
+    const auto floored = e < 0.0;
+    const T floor_energy = -e * m;
+    e = select(floored, T{} + 0.0, e);
+    store<N>(ps.energy.data(), p, e);
+    store<N>(ps.u.data(), p, ux);
+    store<N>(ps.w.data(), p, uy);
 
     // Volume change dV = dt V^n div v^{n+1/2}: exactly the volume the work term above used, so
     // dE = -sigma* dV / m holds to round-off (thermodynamic consistency), and in 1D it is the
     // exact Jacobian of the position update x^{n+1} = x^n + dt v^{n+1/2}(x^n).
-    const double volume = ps.volume[p] * (1.0 + dt * div);
-    ps.volume[p] = volume;
-    ps.density[p] = m / volume;
+    const T volume = volume_n * (1.0 + dt * div);
+    store<N>(ps.volume.data(), p, volume);
+    store<N>(ps.density.data(), p, m / volume);
 
-    ps.x[p] += dt * vhx;
-    ps.y[p] += dt * vhy;
+    store<N>(ps.x.data(), p, load<N>(ps.x.data(), p) + dt * vhx);
+    const T y_new = y + dt * vhy;
+    store<N>(ps.y.data(), p, y_new);
 
     if (gimp) {
       // Domain: stretch with the diagonal velocity gradient, then rescale so that its area
       // matches the particle volume exactly.
-      double hx = ps.half_x[p] * (1.0 + dt * lxx), hy = ps.half_y[p] * (1.0 + dt * lyy);
-      const double area = volume / sim.geometry.volume_weight(ps.y[p]);
-      const double scale = std::sqrt(area / (4.0 * hx * hy));
-      ps.half_x[p] = std::min(hx * scale, max_half);
-      ps.half_y[p] = std::min(hy * scale, max_half);
+      const T hx = load<N>(ps.half_x.data(), p) * (1.0 + dt * lxx), hy = load<N>(ps.half_y.data(), p) * (1.0 + dt * lyy);
+      const T area = axisymmetric ? volume / (2.0 * std::numbers::pi * y_new) : volume / 1.0;  // geometry.volume_weight
+      const T scale = lane_sqrt(area / (4.0 * hx * hy));
+      const T sx = hx * scale, sy = hy * scale;
+      store<N>(ps.half_x.data(), p, select(max_half < sx, T{} + max_half, sx));  // std::min(sx, max_half)
+      store<N>(ps.half_y.data(), p, select(max_half < sy, T{} + max_half, sy));
     }
-    if (!(volume > 0.0) || !std::isfinite(e) || !std::isfinite(ux + uy) || !std::isfinite(ps.x[p] + ps.y[p]) ||
-        !(ps.half_x[p] > 0.0 && ps.half_y[p] > 0.0))
-      acc[4] += 1.0;
+    for (std::size_t k = 0; k < N; ++k) {
+      const std::size_t q = p[k];
+      acc[0] += lane_of(mismatch, k);
+      acc[1] += lane_of(smoothing, k);
+      if (lane_of(floored, k)) {
+        acc[2] += lane_of(floor_energy, k);
+        acc[3] += 1.0;
+      }
+      if (!(ps.volume[q] > 0.0) || !std::isfinite(ps.energy[q]) || !std::isfinite(ps.u[q] + ps.w[q]) ||
+          !std::isfinite(ps.x[q] + ps.y[q]) || !(ps.half_x[q] > 0.0 && ps.half_y[q] > 0.0))
+        acc[4] += 1.0;
+    }
+  };
+  const std::size_t pairs = n / 2;
+  auto sums = parallel_sums<5>(pairs, [&](std::size_t k, std::array<double, 5>& acc) {
+    update(std::array<std::size_t, 2>{2 * k, 2 * k + 1}, acc);
   });
+  if (n % 2 == 1) update(std::array<std::size_t, 1>{n - 1}, sums);
   sim.ledger.transfer_mismatch += sums[0];
   sim.ledger.smoothing_dissipation += sums[1];
   if (!smoothing_to_internal) sim.ledger.smoothing_to_ledger += sums[1];
