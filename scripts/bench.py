@@ -32,6 +32,10 @@ Cases (a "small" and a "large" size of each scene, each with 1 and 2 threads):
   validation runs). Compared with the peer MPM code Karamelo on an axisymmetric copper Taylor
   bar, one core, this kind of machine: 1.9-2.7 M particle-steps/s with linear shape functions,
   0.5 M with cubic B-splines (ours are GIMP, i.e. wider than linear hats).
+  The same case once more with ``numerics.shape = "linear"``: the peer's kind of stencil (2 x 2
+  nodes per particle instead of GIMP's 2-3 per direction), for a like-for-like rate. It is not
+  our production scheme (linear hats fail the patch test once particles move: shape_functions.hpp),
+  so only its rate is of interest, not its answer.
 
 All use 2 x 2 particles per cell (the default). Each case is repeated ``--repeat`` times (3) and
 the median, minimum and maximum rate are reported; the repetitions are interleaved (all cases once,
@@ -114,11 +118,16 @@ def noh_case(size, cells, end_time=None):
                 scene="verification/noh/noh_cylindrical.toml", end_time=end_time or 0.6, sets=sets)
 
 
-def taylor_case(steps=600):
-    """Steel Taylor bar at the scene's own (the paper's) grid, `steps` steps from the impact."""
-    return dict(scene_name="taylor", size="full", label="Taylor steel 0.02", cells="510 x 150",
-                scene="validation/taylor_bar/taylor_steel.toml", end_time=None, max_steps=steps,
-                sets=['bodies.0.velocity=["-0.12 km/s", "0 km/s"]', f"run.max_steps={steps}"])
+def taylor_case(steps=600, shape=None):
+    """Steel Taylor bar at the scene's own (the paper's) grid, `steps` steps from the impact;
+    `shape` = "linear" for the peer's kind of stencil (2 x 2 linear hats instead of GIMP)."""
+    sets = ['bodies.0.velocity=["-0.12 km/s", "0 km/s"]', f"run.max_steps={steps}"]
+    label = "Taylor steel 0.02"
+    if shape is not None:
+        sets.append(f'numerics.shape="{shape}"')
+        label += f", {shape} hats"
+    return dict(scene_name="taylor", size="full", label=label, cells="510 x 150",
+                scene="validation/taylor_bar/taylor_steel.toml", end_time=None, max_steps=steps, sets=sets)
 
 
 CASES = [
@@ -127,6 +136,7 @@ CASES = [
     noh_case("small", 120),
     noh_case("large", 240, end_time=0.3),
     taylor_case(),
+    taylor_case(shape="linear"),
 ]
 
 
@@ -319,7 +329,7 @@ def markdown(report):
             continue  # the peer's figures are for one core
         rate = r["particle_steps_per_second_median"]
         lines.append(
-            f"Taylor bar (solid), 1 thread: {rate / 1e6:.2f} M particle-steps/s = "
+            f"{r['case']} (solid), 1 thread: {rate / 1e6:.2f} M particle-steps/s = "
             f"{rate / KARAMELO_LINEAR[1]:.2f}-{rate / KARAMELO_LINEAR[0]:.2f}x Karamelo's "
             f"{KARAMELO_LINEAR[0] / 1e6:.1f}-{KARAMELO_LINEAR[1] / 1e6:.1f} M/s on one core (linear shape "
             f"functions), {rate / KARAMELO_BSPLINE:.1f}x its {KARAMELO_BSPLINE / 1e6:.1f} M/s (cubic B-splines).")
