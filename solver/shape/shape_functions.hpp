@@ -144,22 +144,33 @@ inline int radial_weights_1d(double yp, double l, double y0, double h, int& firs
   return count;
 }
 
-/// The 1D weights of one particle for the current step.
-struct ShapeWeights {
-  std::int32_t first_i = 0, first_j = 0;  ///< first node index per direction
-  std::uint8_t count_i = 0, count_j = 0;  ///< nodes per direction
-  std::array<double, kMaxNodes1d> wx{}, dwx{}, wy{}, dwy{};  ///< zero past each count; dw in [1/cm]
-  std::array<double, kMaxNodes1d> wy_area{};  ///< area-averaged y weights (the hoop term; = wy when planar)
+/// Cached 1D weights of every particle for the current step (structure of arrays: a stage that
+/// needs only the weights, like the projection, reads only those; with one record per particle it
+/// pulled all five arrays' entries through memory, measured 25 -> 33 ns per particle there).
+struct ShapeCache {
+  std::vector<std::int32_t> first_i, first_j;  ///< first node index per direction
+  std::vector<std::uint8_t> count_i, count_j;  ///< nodes per direction
+  std::vector<double> wx, dwx, wy, dwy;        ///< kMaxNodes1d entries per particle; dw in [1/cm]
+  std::vector<double> wy_area;                 ///< area-averaged y weights (the hoop term; = wy when planar)
+  void resize(std::size_t n) {
+    first_i.resize(n);
+    first_j.resize(n);
+    count_i.resize(n);
+    count_j.resize(n);
+    for (auto* v : {&wx, &dwx, &wy, &dwy, &wy_area}) v->resize(n * kMaxNodes1d);
+  }
 };
 
-/// Cached weights of every particle, one record per particle. A record rather than an array
-/// per quantity: every stage reads all of a particle's weights together, and each array is one
-/// more memory stream in loops that already stream a dozen particle fields; measured on this
-/// 2-core machine, a loop's throughput collapses beyond ~16 concurrent streams.
-struct ShapeCache {
-  std::vector<ShapeWeights> of;
-  const ShapeWeights& operator[](std::size_t p) const { return of[p]; }
-  void resize(std::size_t n) { of.resize(n); }
+/// Particle p's entries of the cache.
+struct ShapeWeights {
+  int first_i, first_j, count_i, count_j;
+  const double *wx, *dwx, *wy, *dwy, *wy_area;
 };
+
+inline ShapeWeights weights_of(const ShapeCache& sc, std::size_t p) {
+  const std::size_t o = p * kMaxNodes1d;
+  return {sc.first_i[p], sc.first_j[p], sc.count_i[p], sc.count_j[p],
+          &sc.wx[o],     &sc.dwx[o],    &sc.wy[o],     &sc.dwy[o],   &sc.wy_area[o]};
+}
 
 }  // namespace inchm

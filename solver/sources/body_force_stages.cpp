@@ -22,7 +22,7 @@ void body_force(Simulation& sim) {
   scatter_to_nodes<2>(n, nodes, {bf.node_x.data(), bf.node_y.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double fx = ps.mass[p] * bf.gx[p], fy = ps.mass[p] * bf.gy[p];
-                        for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                           out[0][i] += s * fx;
                           out[1][i] += s * fy;
                         });

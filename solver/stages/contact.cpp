@@ -99,7 +99,7 @@ void resolve_contact(Simulation& sim) {
                          [&](std::size_t p, double* out) {
                            const int f = ps.field[p];
                            const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
-                           for_each_node(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
+                           for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
                              if (!(s > 0.0)) return;  // the stencil's zero padding
                              const std::size_t i = k - static_cast<std::size_t>(f) * layer;
                              const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];

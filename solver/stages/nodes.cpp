@@ -16,7 +16,7 @@ void node_forces(Simulation& sim) {
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double vs = ps.volume[p] * ps.stress_half[p];
                         const double hoop = sim.geometry.hoop(ps.y[p]);
-                        for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
+                        for_each_node_hoop<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
                           out[0][i] += vs * dx;
                           out[1][i] += vs * (dy + hoop * sa);
                         });

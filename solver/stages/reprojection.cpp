@@ -55,7 +55,7 @@ void reproject_half_step(Simulation& sim) {
   scatter_to_nodes<2>(n, nodes, {px.data(), py.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double mx = ps.mass[p] * ix[p], my = ps.mass[p] * iy[p];
-                        for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                           out[0][i] += s * mx;
                           out[1][i] += s * my;
                         });

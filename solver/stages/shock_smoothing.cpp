@@ -39,7 +39,7 @@ void smooth_velocity_in_shocks(Simulation& sim) {
                         const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + 1e-300) : 0.0;
                         const double sw = std::min(1.0, share / share_full);
                         const double m = ps.mass[p];
-                        for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                           out[0][i] += s * m * ps.u[p];
                           out[1][i] += s * m * ps.w[p];
                           out[2][i] += s * m * sw;

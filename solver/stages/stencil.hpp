@@ -33,24 +33,48 @@ inline void visit_stencil(const Grid& grid, const ShapeWeights& c, G&& g) {
   visit_rows<0, 0>(grid, c, ni, nj, g);  // folded at a face (1) or a stretched domain (4)
 }
 
+/// The zero-padded 3 x 3 block for every stencil that fits in it (the cache stores zeros past
+/// each count, and the grid keeps enough ghost layers for the padded index): straight-line code
+/// with no dispatch on the counts.
+template <class G>
+inline void visit_padded(const Grid& grid, const ShapeWeights& c, G&& g) {
+  const int ni = c.count_i, nj = c.count_j;
+  if (ni <= 3 && nj <= 3) return visit_rows<3, 3>(grid, c, 3, 3, g);
+  visit_rows<0, 0>(grid, c, ni, nj, g);
+}
+
 }  // namespace detail
 
+/// How a stage walks a stencil. Both give the same sums (the padding adds exact zeros);
+/// which is faster was measured per use on the Taylor bar (interleaved runs, one thread):
+/// gathers gain from the exact counts (fewer node reads and multiplications), scatters lose
+/// (the 4-way dispatch on the counts mispredicts for about every other particle, and the
+/// padded block's stores are straight-line code): projection 25 -> 34 ns per particle with
+/// exact counts.
+enum class Walk { Exact, Padded };
+
 /// f(node, S_ip, dS_ip/dx, dS_ip/dy) for every node of particle p's stencil.
-template <class F>
+template <Walk W = Walk::Exact, class F>
 inline void for_each_node(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
-  const ShapeWeights& c = sc[p];
-  detail::visit_stencil(grid, c, [&](std::size_t i, int a, int b) {
-    f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]);
-  });
+  const ShapeWeights c = weights_of(sc, p);
+  auto visit = [&](std::size_t i, int a, int b) { f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]); };
+  if constexpr (W == Walk::Exact)
+    detail::visit_stencil(grid, c, visit);
+  else
+    detail::visit_padded(grid, c, visit);
 }
 
 /// f(node, S_ip, dS/dx, dS/dy, A_ip): A_ip the area-averaged weight, for hoop terms (= S_ip when planar).
-template <class F>
+template <Walk W = Walk::Exact, class F>
 inline void for_each_node_hoop(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
-  const ShapeWeights& c = sc[p];
-  detail::visit_stencil(grid, c, [&](std::size_t i, int a, int b) {
+  const ShapeWeights c = weights_of(sc, p);
+  auto visit = [&](std::size_t i, int a, int b) {
     f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b], c.wx[a] * c.wy_area[b]);
-  });
+  };
+  if constexpr (W == Walk::Exact)
+    detail::visit_stencil(grid, c, visit);
+  else
+    detail::visit_padded(grid, c, visit);
 }
 
 }  // namespace inchm

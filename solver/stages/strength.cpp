@@ -128,7 +128,7 @@ void node_forces_with_deviator(Simulation& sim) {
                         const double sxx = v * ps.dev_half_xx[p], syy = v * ps.dev_half_yy[p];
                         const double sxy = v * ps.dev_half_xy[p], stt = -(sxx + syy);
                         const double hoop = sim.geometry.hoop(ps.y[p]);
-                        for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy,
+                        for_each_node_hoop<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy,
                                                                 double sa) {
                           out[0][i] += vs * dx - (sxx * dx + sxy * dy);
                           out[1][i] += vs * (dy + hoop * sa) - (sxy * dx + syy * dy + stt * hoop * sa);

@@ -93,15 +93,14 @@ void locate_particles(Simulation& sim) {
   for (std::size_t p = 0; p < n; ++p) {
     std::array<double, kMaxNodes1d> w, dw;
     int first = 0;
-    ShapeWeights& c = sc.of[p];
+    const std::size_t o = p * kMaxNodes1d;
     int count = shape_weights_1d(kind, ps.x[p], ps.half_x[p], g.x_min(), g.h(), first, w, dw, exact_edges);
     // The stencil fast path reads 3 nodes even when count is 2.
     const bool bad_x = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_x() + Grid::kGhost;
     fold_onto_faces(fold_x, first, count, w, dw, nullptr);
-    c.first_i = first;
-    c.count_i = static_cast<std::uint8_t>(count);
-    c.wx = w;
-    c.dwx = dw;
+    sc.first_i[p] = first;
+    sc.count_i[p] = static_cast<std::uint8_t>(count);
+    for (int k = 0; k < kMaxNodes1d; ++k) sc.wx[o + k] = w[k], sc.dwx[o + k] = dw[k];
     std::array<double, kMaxNodes1d> wa;
     if (sim.geometry.axisymmetric() && kind == ShapeKind::Gimp) {  // volume-averaged radial weights
       count = radial_weights_1d(ps.y[p], ps.half_y[p], g.y_min(), g.h(), first, w, dw, wa);
@@ -111,11 +110,10 @@ void locate_particles(Simulation& sim) {
     }
     const bool bad_y = first < -Grid::kGhost || first + std::max(count, 3) - 1 > g.cells_y() + Grid::kGhost;
     fold_onto_faces(fold_y, first, count, w, dw, &wa);
-    c.wy_area = wa;
-    c.first_j = fields ? first + ps.field[p] * rows : first;
-    c.count_j = static_cast<std::uint8_t>(count);
-    c.wy = w;
-    c.dwy = dw;
+    for (int k = 0; k < kMaxNodes1d; ++k) sc.wy_area[o + k] = wa[k];
+    sc.first_j[p] = fields ? first + ps.field[p] * rows : first;
+    sc.count_j[p] = static_cast<std::uint8_t>(count);
+    for (int k = 0; k < kMaxNodes1d; ++k) sc.wy[o + k] = w[k], sc.dwy[o + k] = dw[k];
     if (bad_x || bad_y || !std::isfinite(ps.x[p]) || !std::isfinite(ps.y[p])) outside = std::max(outside, static_cast<long>(p));
   }
   if (outside >= 0) {
@@ -137,7 +135,7 @@ void project_to_grid(Simulation& sim) {
                          g.mass_gradient_y.data()},
                         sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
                           const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
-                          for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+                          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
                             out[0][i] += s * m;
                             out[1][i] += s * mu;
                             out[2][i] += s * mw;
@@ -149,7 +147,7 @@ void project_to_grid(Simulation& sim) {
     scatter_to_nodes<3>(ps.size(), g.node_count(), {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()},
                         sim.scatter_buffer, [&](std::size_t p, std::array<double*, 3>& out) {
                           const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
-                          for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                             out[0][i] += s * m;
                             out[1][i] += s * mu;
                             out[2][i] += s * mw;
