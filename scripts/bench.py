@@ -1,6 +1,7 @@
 """Benchmark inchm: gas and solid particle-steps per second and memory per particle.
 
     scripts/bench [--quick] [--cases NAME...] [--out DIR] [--keep] [--repeat N] [--report DIR]
+                  [--baseline BIN]
 
 What is measured
 ----------------
@@ -59,6 +60,12 @@ divided by the thread count is compared with it; it does not apply to the solid)
 case is compared with Karamelo's 1.9-2.7 M particle-steps/s on one core (linear shape
 functions; 0.5 M with cubic B-splines) on the same kind of problem (an axisymmetric Taylor bar
 with a strength model), reported as the ratio to 2.7 M (its best) and to 1.9 M.
+
+Comparing two binaries: ``--baseline BIN`` runs every case with BIN as well, right after the same
+run of build/bin/inchm, and reports both medians and their ratio (and the median of the ratios of
+the back-to-back pairs). Needed on this machine: its speed drifts by ~10 % over tens of minutes
+and differed by ~40 % between days (the same binary of 2dc67e7: Noh 120 x 120 at 7.2 M/s on
+2026-12-14, 4.3 M/s on 2026-12-17), so rates measured at different times do not compare.
 
 Output: ``reports/bench/bench.json`` (machine, revision, every run, the aggregated results) and
 ``reports/bench/bench.md`` (Markdown tables, also printed). ``--quick`` runs the small sizes once
@@ -333,6 +340,17 @@ def markdown(report):
             f"{rate / KARAMELO_LINEAR[1]:.2f}-{rate / KARAMELO_LINEAR[0]:.2f}x Karamelo's "
             f"{KARAMELO_LINEAR[0] / 1e6:.1f}-{KARAMELO_LINEAR[1] / 1e6:.1f} M/s on one core (linear shape "
             f"functions), {rate / KARAMELO_BSPLINE:.1f}x its {KARAMELO_BSPLINE / 1e6:.1f} M/s (cubic B-splines).")
+    if report.get("baseline"):
+        b = report["baseline"]
+        lines += ["", f"Against the baseline binary (revision `{b['revision']}`, sha256 `{b['sha256'][:12]}`), each "
+                  "of its runs right after the same run of this binary (the same state of the machine):", "",
+                  "| case | threads | baseline M/s median | this binary M/s median | ratio of medians | median paired ratio |",
+                  "|---|---:|---:|---:|---:|---:|"]
+        for r, br, sp in zip(res, b["results"], b["speedup"]):
+            lines.append(f"| {r['case']} | {r['threads']} | {br['particle_steps_per_second_median'] / 1e6:.2f} "
+                         f"| {r['particle_steps_per_second_median'] / 1e6:.2f} | {sp['ratio_of_medians']:.2f}x "
+                         f"| {sp['median_paired_ratio']:.2f}x |")
+        lines.append("")
     lines += [
         f"Peer line: {PEER}; quoted for scale, not a like-for-like comparison.",
         "",
@@ -350,6 +368,9 @@ def main():
     ap.add_argument("--out", help="folder for the run folders (default: a temporary one, removed)")
     ap.add_argument("--keep", action="store_true", help="keep the run folders")
     ap.add_argument("--repeat", type=int, help="repetitions per case (default 3, --quick 1)")
+    ap.add_argument("--baseline", metavar="BIN",
+                    help="another inchm binary (e.g. a build of an older revision): each run is repeated "
+                         "with it right after, and the report gives both rates and their ratio")
     ap.add_argument("--report", default=os.path.join(ROOT, "reports", "bench"),
                     help="folder for bench.json and bench.md (default reports/bench)")
     args = ap.parse_args()
@@ -382,6 +403,12 @@ def main():
         sys.exit("bench: build/bin/inchm does not run; rebuild with: cmake --build build -j2 --target inchm")
     with open(binary, "rb") as f:
         sha256 = hashlib.sha256(f.read()).hexdigest()
+    baseline = None
+    if args.baseline:
+        baseline = os.path.join(base, "inchm_baseline")
+        shutil.copy2(args.baseline, baseline)
+        if subprocess.run([baseline, "--version"], capture_output=True).returncode != 0:
+            sys.exit(f"bench: the baseline binary {args.baseline} does not run")
     built = datetime.datetime.fromtimestamp(os.path.getmtime(INCHM), datetime.timezone.utc)
     report = {"mode": "quick" if args.quick else "full", "machine": machine_info(), "repetitions": repeat,
               "target_particle_steps_per_second_per_core": TARGET_PER_CORE, "peer": PEER,
@@ -390,7 +417,7 @@ def main():
               "uptime_before": sh("uptime"), "load_average_before": load_average()}
     print(f"bench: {len(cases)} cases x {len(THREADS)} thread counts x {repeat} repetitions; "
           f"load average {report['load_average_before']}", file=sys.stderr)
-    runs = {}
+    runs, base_runs = {}, {}
     try:
         for rep in range(repeat):
             for i, case in enumerate(cases):
@@ -404,17 +431,41 @@ def main():
                           f"{r['wall_seconds']:7.2f} s  {r['particle_steps_per_second'] / 1e6:6.2f} M/s  "
                           f"(load {r['load_average_before'][0]}, other CPUs busy {r['other_cpus_busy']})",
                           file=sys.stderr)
+                    if baseline:  # right after, so both see the same state of the machine
+                        rb = run_once(baseline, case, threads, run_dir + "_baseline")
+                        if not args.keep:
+                            shutil.rmtree(run_dir + "_baseline", ignore_errors=True)
+                        base_runs.setdefault((i, threads), []).append(rb)
+                        print(f"  [{rep + 1}/{repeat}] {case['label']:<16} {threads} thread(s), baseline: "
+                              f"{rb['wall_seconds']:7.2f} s  {rb['particle_steps_per_second'] / 1e6:6.2f} M/s",
+                              file=sys.stderr)
     finally:
         if tmp and not args.keep:
             shutil.rmtree(tmp, ignore_errors=True)
         elif not args.keep:
             os.remove(binary)
+            if baseline:
+                os.remove(baseline)
 
     report["uptime_after"] = sh("uptime")
     report["load_average_after"] = load_average()
     report["results"] = [aggregate(c, t, runs[(i, t)]) for i, c in enumerate(cases) for t in THREADS]
     report["memory_per_particle"] = memory_per_particle(report["results"])
     report["binary_revision"] = report["results"][0]["runs"][0]["revision"]
+    if baseline:
+        with open(args.baseline, "rb") as f:
+            base_sha = hashlib.sha256(f.read()).hexdigest()
+        base_results = [aggregate(c, t, base_runs[(i, t)]) for i, c in enumerate(cases) for t in THREADS]
+        report["baseline"] = {
+            "path": os.path.abspath(args.baseline), "sha256": base_sha,
+            "revision": base_results[0]["runs"][0]["revision"], "results": base_results,
+            # Ratio of medians, and the median of the per-repetition ratios (each pair ran back to back).
+            "speedup": [{"case": r["case"], "threads": r["threads"],
+                         "ratio_of_medians": r["particle_steps_per_second_median"] / b["particle_steps_per_second_median"],
+                         "median_paired_ratio": statistics.median(
+                             x["particle_steps_per_second"] / y["particle_steps_per_second"]
+                             for x, y in zip(r["runs"], b["runs"]))}
+                        for r, b in zip(report["results"], base_results)]}
 
     os.makedirs(args.report, exist_ok=True)
     with open(os.path.join(args.report, "bench.json"), "w") as f:
