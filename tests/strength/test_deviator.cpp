@@ -1,10 +1,13 @@
 // The pointwise Wilkins update (solver/strength/deviator.hpp) against analytic loading paths:
 // uniaxial strain (yield strain, flat plastic plateau, the Hugoniot elastic limit
 // (1 - nu)/(1 - 2 nu) Y), pure shear, simple shear with rotation (second order in dt), and a
-// rigid spin of a pre-stressed body (invariants unchanged).
+// rigid spin of a pre-stressed body (invariants unchanged); two particles per Pair lane give the
+// bits of one at a time.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "strength/deviator.hpp"
 
@@ -146,6 +149,39 @@ TEST(DeviatorUpdate, RadialReturnScalesOntoTheSurfaceAndCountsThePlasticStrain) 
   Deviator fluid{0.01, 0.02, 0.0};  // Y = 0: no deviator at all
   radial_return(fluid, 0.0, g);
   EXPECT_EQ(squared_norm(fluid), 0.0);
+}
+
+TEST(DeviatorUpdate, TwoLanesGiveTheBitsOfOneParticleAtATime) {
+  // The stages run particles in Pair lanes (core/lanes.hpp) and promise the scalar bits: every
+  // lane must do the same IEEE operations. Elastic and plastic states, zero yield (a fluid), zero
+  // shear, a spin, and the two lanes on different branches of the return.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (int trial = 0; trial < 4000; ++trial) {
+    Deviator s[2];
+    VelocityGradient l[2];
+    double shear[2], yield[2];
+    for (int k = 0; k < 2; ++k) {
+      s[k] = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+      l[k] = {u(rng), u(rng), u(rng), u(rng), 0.3 * u(rng)};
+      shear[k] = trial % 7 == 0 ? 0.0 : kShear * (1.0 + 0.5 * u(rng));
+      yield[k] = trial % 5 == 0 ? 0.0 : kYield * (1.0 + u(rng));
+    }
+    const double dt = 0.01 * (1.5 + u(rng));
+    DeviatorOf<Pair> sp{Pair{s[0].xx, s[1].xx}, Pair{s[0].yy, s[1].yy}, Pair{s[0].xy, s[1].xy}};
+    const VelocityGradientOf<Pair> lp{Pair{l[0].xx, l[1].xx}, Pair{l[0].xy, l[1].xy}, Pair{l[0].yx, l[1].yx},
+                                      Pair{l[0].yy, l[1].yy}, Pair{l[0].tt, l[1].tt}};
+    const Pair work = deviatoric_power(sp, lp);
+    const Pair plastic = advance_deviator(sp, lp, dt, Pair{shear[0], shear[1]}, Pair{yield[0], yield[1]});
+    for (int k = 0; k < 2; ++k) {
+      const double w = deviatoric_power(s[k], l[k]);
+      const double de = advance_deviator(s[k], l[k], dt, shear[k], yield[k]);
+      EXPECT_TRUE(bits(work[k], w)) << trial;
+      EXPECT_TRUE(bits(plastic[k], de)) << trial;
+      EXPECT_TRUE(bits(sp.xx[k], s[k].xx) && bits(sp.yy[k], s[k].yy) && bits(sp.xy[k], s[k].xy)) << trial;
+    }
+  }
 }
 
 }  // namespace
