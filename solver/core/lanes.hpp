@@ -1,6 +1,6 @@
 #pragma once
 /// @file lanes.hpp
-/// @brief Two particles per register for pointwise kernels (the Wilkins update).
+/// @brief Two particles per register for pointwise kernels (the Wilkins update, the particle update).
 ///
 /// A pointwise kernel written once as a template over its value type runs either on `double`
 /// (one particle) or on `Pair` (two particles, one SSE2 register; GCC/Clang vector extension).

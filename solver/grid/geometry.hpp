@@ -19,11 +19,18 @@ class Geometry {
   GeometryKind kind() const { return kind_; }
   bool axisymmetric() const { return kind_ == GeometryKind::Axisymmetric; }
 
-  /// Volume of a particle of cross-section area 1 centred at radius y [cm^3 per cm^2].
-  double volume_weight(double y) const { return axisymmetric() ? 2.0 * std::numbers::pi * y : 1.0; }
+  /// Volume of a particle of cross-section area 1 centred at radius y [cm^3 per cm^2]. T is
+  /// double, or Pair for two particles at once (core/lanes.hpp): the same operations per lane.
+  template <class T>
+  T volume_weight(T y) const {
+    return axisymmetric() ? 2.0 * std::numbers::pi * y : T{} + 1.0;
+  }
 
   /// Coefficient of the hoop term: 1/y in axisymmetric geometry, 0 in planar [1/cm].
-  double hoop(double y) const { return axisymmetric() ? 1.0 / y : 0.0; }
+  template <class T>
+  T hoop(T y) const {
+    return axisymmetric() ? 1.0 / y : T{} + 0.0;
+  }
 
   const char* name() const { return axisymmetric() ? "axisymmetric" : "planar"; }
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <tuple>
 #include <type_traits>
 #include <sstream>
@@ -30,8 +29,6 @@ void update_particles(Simulation& sim) {
   // kinetic-energy change (stages/reprojection.cpp): there is no mismatch to return.
   const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
   const std::size_t n = ps.size();
-
-  const bool axisymmetric = sim.geometry.axisymmetric();
 
   // The node sums of one particle (its gather of v^{n+1/2}, dv and v^n).
   struct Sums {
@@ -71,7 +68,7 @@ void update_particles(Simulation& sim) {
     const T dvx = lanes(&Sums::dvx), dvy = lanes(&Sums::dvy), dv2 = lanes(&Sums::dv2);
     const T vnx = lanes(&Sums::vnx), vny = lanes(&Sums::vny), vhy_area = lanes(&Sums::vhy_area);
     const T y = load<N>(ps.y.data(), p);
-    const T hoop_rate = axisymmetric ? (1.0 / y) * vhy_area : 0.0 * vhy_area;  // geometry.hoop(y) * ...
+    const T hoop_rate = sim.geometry.hoop(y) * vhy_area;
     const T div = lxx + lyy + hoop_rate;
     const T m = load<N>(ps.mass.data(), p);
     const T volume_n = load<N>(ps.volume.data(), p);
@@ -111,7 +108,7 @@ void update_particles(Simulation& sim) {
       // Domain: stretch with the diagonal velocity gradient, then rescale so that its area
       // matches the particle volume exactly.
       const T hx = load<N>(ps.half_x.data(), p) * (1.0 + dt * lxx), hy = load<N>(ps.half_y.data(), p) * (1.0 + dt * lyy);
-      const T area = axisymmetric ? volume / (2.0 * std::numbers::pi * y_new) : volume / 1.0;  // geometry.volume_weight
+      const T area = volume / sim.geometry.volume_weight(y_new);
       const T scale = lane_sqrt(area / (4.0 * hx * hy));
       const T sx = hx * scale, sy = hy * scale;
       store<N>(ps.half_x.data(), p, select(max_half < sx, T{} + max_half, sx));  // std::min(sx, max_half)
