@@ -30,11 +30,14 @@ void update_particles(Simulation& sim) {
   const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
   const std::size_t n = ps.size();
 
-  // The node sums of one particle (its gather of v^{n+1/2}, dv and v^n).
+  // The node sums of one particle (its gather of v^{n+1/2}, dv and, for a PIC share, v^n).
   struct Sums {
     double vhx = 0, vhy = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0, vhy_area = 0;
   };
-  auto gather = [&](std::size_t p) {
+  // Pure FLIP (alpha = 1, the default) takes no PIC share, so v^n is not gathered: two of the
+  // six node arrays the gather reads.
+  const bool pic_share = alpha != 1.0;
+  auto gather = [&](std::size_t p, auto with_pic) {
     Sums r;
     for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy, double sa) {
       r.vhy_area += sa * g.half_y[i];
@@ -45,19 +48,21 @@ void update_particles(Simulation& sim) {
       r.dvx += s * g.delta_x[i];
       r.dvy += s * g.delta_y[i];
       r.dv2 += s * (g.delta_x[i] * g.delta_x[i] + g.delta_y[i] * g.delta_y[i]);
-      r.vnx += s * g.velocity_x[i];
-      r.vny += s * g.velocity_y[i];
+      if constexpr (decltype(with_pic)::value) {
+        r.vnx += s * g.velocity_x[i];
+        r.vny += s * g.velocity_y[i];
+      }
     });
     return r;
   };
   // The update of N particles at once (N = 2: one per Pair lane, core/lanes.hpp; the same
   // operations as one at a time, so the same bits); acc gets lane 0's terms, then lane 1's.
   // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
-  auto update = [&](const auto& p, std::array<double, 5>& acc) {
+  auto update = [&](const auto& p, std::array<double, 5>& acc, auto with_pic) {
     constexpr std::size_t N = std::tuple_size_v<std::decay_t<decltype(p)>>;
     using T = Lanes<N>;
     std::array<Sums, N> sum;
-    for (std::size_t k = 0; k < N; ++k) sum[k] = gather(p[k]);
+    for (std::size_t k = 0; k < N; ++k) sum[k] = gather(p[k], with_pic);
     auto lanes = [&](double Sums::*field) {
       if constexpr (N == 1)
         return sum[0].*field;
@@ -78,8 +83,11 @@ void update_particles(Simulation& sim) {
 
     // Velocity: FLIP increment, blended with PIC by (1 - alpha).
     const T fx = load<N>(ps.u.data(), p) + dvx, fy = load<N>(ps.w.data(), p) + dvy;
-    const T px = vnx + dvx, py = vny + dvy;
-    const T ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
+    T ux = fx, uy = fy;
+    if constexpr (decltype(with_pic)::value) {
+      const T px = vnx + dvx, py = vny + dvy;
+      ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
+    }
     // Kinetic energy the grid gained but the FLIP transfer did not give this particle
     // (sum_i S_ip |dv_i|^2 - |dv_p|^2 >= 0): returned to its internal energy.
     const T mismatch = mismatch_to_internal ? 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy)) : T{} + 0.0;
@@ -128,10 +136,14 @@ void update_particles(Simulation& sim) {
     }
   };
   const std::size_t pairs = n / 2;
-  auto sums = parallel_sums<5>(pairs, [&](std::size_t k, std::array<double, 5>& acc) {
-    update(std::array<std::size_t, 2>{2 * k, 2 * k + 1}, acc);
-  });
-  if (n % 2 == 1) update(std::array<std::size_t, 1>{n - 1}, sums);
+  auto run = [&](auto with_pic) {
+    auto sums = parallel_sums<5>(pairs, [&](std::size_t k, std::array<double, 5>& acc) {
+      update(std::array<std::size_t, 2>{2 * k, 2 * k + 1}, acc, with_pic);
+    });
+    if (n % 2 == 1) update(std::array<std::size_t, 1>{n - 1}, sums, with_pic);
+    return sums;
+  };
+  const auto sums = pic_share ? run(std::true_type{}) : run(std::false_type{});
   sim.ledger.transfer_mismatch += sums[0];
   sim.ledger.smoothing_dissipation += sums[1];
   if (!smoothing_to_internal) sim.ledger.smoothing_to_ledger += sums[1];
