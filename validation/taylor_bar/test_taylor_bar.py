@@ -5,7 +5,8 @@ Scenes: taylor_steel.toml / taylor_copper.toml (axisymmetric, 10 cm x 2 cm bar t
 free-slip wall x = 0, two grooves at the spec's default placement, the paper's constants,
 ideal elastoplastic + Mie-Grueneisen). The rod_impact monitor measures the rod and ends the run
 once it is at rest or has left the wall (criterion in solver/monitors/rod_impact.cpp; the final
-length is the time average over the 20 us after the criterion is met). Only the velocity and
+length is the time average over one period of the elastic ringing after arrest, at least 20 us,
+gated to have closed). Only the velocity and
 the grid change from run to run; the material constants are never tuned.
 
 Tiers
@@ -224,7 +225,7 @@ def check_row(material, v0, cell, bound, why):
           f"particles, {r['summary']['wall_seconds']:.1f} s; ledger {r['imbalance']:.2e}, floors "
           f"{r['floor_count']} adding {r['floor_fraction']:.2e} E0")
     CASE.metric(f"final_length_{t}", r["length"], "cm", rtol=1e-6,
-                doc=f"{material} {v0} km/s, cell {cell} cm: final length (20 us average after rest)")
+                doc=f"{material} {v0} km/s, cell {cell} cm: final length (average over one ringing period after arrest)")
     CASE.metric(f"error_pct_{t}", 100 * err, "%", doc=f"L / L_exp - 1, experiment {exp} cm")
     CASE.metric(f"paper_error_pct_{t}", 100 * (paper / exp - 1), "%", doc=f"the paper's INCH-M {paper} cm vs experiment")
     CASE.metric(f"length_ringing_{t}", m["final_length_window_max_cm"] - m["final_length_window_min_cm"], "cm",
@@ -242,6 +243,9 @@ def check_row(material, v0, cell, bound, why):
     ok = [
         CASE.gate(f"{t}: stop criterion met", 1.0 if m["criterion_met"] else 0.0, ">=", 1.0,
                   f"rest or rebound before the end of the run ({m['stop_reason']})"),
+        *([CASE.gate(f"{t}: averaging window spans one ringing period", 1.0 if m["ringing_period_complete"] else 0.0,
+                     ">=", 1.0, "the window closed before the end of the run (else the length is averaged "
+                     "over a partial period)")] if m.get("average_over") == "ringing_period" else []),
         CASE.gate(f"{t}: ledger energy balance / E0", r["imbalance"], "<=", LEDGER_BOUND,
                   "E(t) - E(0) - boundary work + outflow - floors, worst history row (open problem)"),
         CASE.gate(f"{t}: mass drift", r["mass_drift"], "<=", 0.0, "mass exact (no particle leaves)"),
