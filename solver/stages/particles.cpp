@@ -71,7 +71,7 @@ void update_particles(Simulation& sim) {
     };
     const T vhx = lanes(&Sums::vhx), vhy = lanes(&Sums::vhy), lxx = lanes(&Sums::lxx), lyy = lanes(&Sums::lyy);
     const T dvx = lanes(&Sums::dvx), dvy = lanes(&Sums::dvy), dv2 = lanes(&Sums::dv2);
-    const T vnx = lanes(&Sums::vnx), vny = lanes(&Sums::vny), vhy_area = lanes(&Sums::vhy_area);
+    const T vhy_area = lanes(&Sums::vhy_area);
     const T y = load<N>(ps.y.data(), p);
     const T hoop_rate = sim.geometry.hoop(y) * vhy_area;
     const T div = lxx + lyy + hoop_rate;
@@ -85,7 +85,7 @@ void update_particles(Simulation& sim) {
     const T fx = load<N>(ps.u.data(), p) + dvx, fy = load<N>(ps.w.data(), p) + dvy;
     T ux = fx, uy = fy;
     if constexpr (decltype(with_pic)::value) {
-      const T px = vnx + dvx, py = vny + dvy;
+      const T px = lanes(&Sums::vnx) + dvx, py = lanes(&Sums::vny) + dvy;
       ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
     }
     // Kinetic energy the grid gained but the FLIP transfer did not give this particle

@@ -6,6 +6,15 @@
 #include "shape/shape_functions.hpp"
 
 namespace inchm {
+
+/// How a stage walks a stencil. Both give the same sums (the padding adds exact zeros);
+/// which is faster was measured per use on the Taylor bar (interleaved runs, one thread):
+/// gathers gain from the exact counts (fewer node reads and multiplications), scatters lose
+/// (the 4-way dispatch on the counts mispredicts for about every other particle, and the
+/// padded block's stores are straight-line code): projection 25 -> 34 ns per particle with
+/// exact counts.
+enum class Walk { Exact, Padded };
+
 namespace detail {
 
 /// g(node, a, b) for the nodes (first_i + a, first_j + b), a < ni, b < nj, row by row.
@@ -43,38 +52,33 @@ inline void visit_padded(const Grid& grid, const ShapeWeights& c, G&& g) {
   visit_rows<0, 0>(grid, c, ni, nj, g);
 }
 
-}  // namespace detail
+/// g(node, a, b) over particle p's stencil, walked the W way.
+template <Walk W, class G>
+inline void walk(const Grid& grid, const ShapeWeights& c, G&& g) {
+  if constexpr (W == Walk::Exact)
+    visit_stencil(grid, c, g);
+  else
+    visit_padded(grid, c, g);
+}
 
-/// How a stage walks a stencil. Both give the same sums (the padding adds exact zeros);
-/// which is faster was measured per use on the Taylor bar (interleaved runs, one thread):
-/// gathers gain from the exact counts (fewer node reads and multiplications), scatters lose
-/// (the 4-way dispatch on the counts mispredicts for about every other particle, and the
-/// padded block's stores are straight-line code): projection 25 -> 34 ns per particle with
-/// exact counts.
-enum class Walk { Exact, Padded };
+}  // namespace detail
 
 /// f(node, S_ip, dS_ip/dx, dS_ip/dy) for every node of particle p's stencil.
 template <Walk W = Walk::Exact, class F>
 inline void for_each_node(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
   const ShapeWeights c = weights_of(sc, p);
-  auto visit = [&](std::size_t i, int a, int b) { f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]); };
-  if constexpr (W == Walk::Exact)
-    detail::visit_stencil(grid, c, visit);
-  else
-    detail::visit_padded(grid, c, visit);
+  detail::walk<W>(grid, c, [&](std::size_t i, int a, int b) {
+    f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]);
+  });
 }
 
 /// f(node, S_ip, dS/dx, dS/dy, A_ip): A_ip the area-averaged weight, for hoop terms (= S_ip when planar).
 template <Walk W = Walk::Exact, class F>
 inline void for_each_node_hoop(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
   const ShapeWeights c = weights_of(sc, p);
-  auto visit = [&](std::size_t i, int a, int b) {
+  detail::walk<W>(grid, c, [&](std::size_t i, int a, int b) {
     f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b], c.wx[a] * c.wy_area[b]);
-  };
-  if constexpr (W == Walk::Exact)
-    detail::visit_stencil(grid, c, visit);
-  else
-    detail::visit_padded(grid, c, visit);
+  });
 }
 
 }  // namespace inchm

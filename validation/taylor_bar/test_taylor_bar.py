@@ -243,14 +243,16 @@ def check_row(material, v0, cell, bound, why):
     ok = [
         CASE.gate(f"{t}: stop criterion met", 1.0 if m["criterion_met"] else 0.0, ">=", 1.0,
                   f"rest or rebound before the end of the run ({m['stop_reason']})"),
-        *([CASE.gate(f"{t}: averaging window spans one ringing period", 1.0 if m["ringing_period_complete"] else 0.0,
-                     ">=", 1.0, "the window closed before the end of the run (else the length is averaged "
-                     "over a partial period)")] if m.get("average_over") == "ringing_period" else []),
         CASE.gate(f"{t}: ledger energy balance / E0", r["imbalance"], "<=", LEDGER_BOUND,
                   "E(t) - E(0) - boundary work + outflow - floors, worst history row (open problem)"),
         CASE.gate(f"{t}: mass drift", r["mass_drift"], "<=", 0.0, "mass exact (no particle leaves)"),
         CASE.gate(f"{t}: |L / L_exp - 1|", abs(err), "<=", bound, why),
     ]
+    if m.get("average_over") == "ringing_period":
+        ok.append(CASE.gate(f"{t}: averaging window spans one ringing period",
+                            1.0 if m["ringing_period_complete"] else 0.0, ">=", 1.0,
+                            "the window closed before the end of the run (else the length is averaged "
+                            "over a partial period)"))
     return ok
 
 
