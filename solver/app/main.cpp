@@ -16,7 +16,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  inchm run SCENE.toml [--out DIR] [--set key.path=value]... [--threads N] [--restart SNAPSHOT.h5 | --initial-state FILE.h5] [--quiet]\n"
+    "  inchm run SCENE.toml [--out DIR] [--set key.path=value]... [--threads N] [--restart SNAPSHOT.h5 | "
+    "--initial-state FILE.h5] [--quiet]\n"
     "  inchm check SCENE.toml [--set key.path=value]...\n"
     "  inchm keys [--markdown]      the scene reference (all blocks and keys)\n"
     "  inchm --version\n";
@@ -66,7 +67,8 @@ CommandLine parse(int argc, char** argv) {
   }
   if (!c.run.restart_file.empty() && !c.run.initial_state.empty())
     throw inchm::InputError(cli, "give --restart or --initial-state, not both");
-  if (c.command != "keys" && c.scene.empty()) throw inchm::InputError(cli, "missing SCENE.toml\n" + std::string(kUsage));
+  if (c.command != "keys" && c.scene.empty())
+    throw inchm::InputError(cli, "missing SCENE.toml\n" + std::string(kUsage));
   return c;
 }
 

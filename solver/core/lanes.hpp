@@ -45,10 +45,8 @@ using Lanes = std::conditional_t<N == 2, Pair, double>;
 /// a[p[0]], ..., a[p[N-1]] in one value.
 template <int N>
 inline Lanes<N> load(const double* a, const std::array<std::size_t, N>& p) {
-  if constexpr (N == 1)
-    return a[p[0]];
-  else
-    return Pair{a[p[0]], a[p[1]]};
+  if constexpr (N == 1) return a[p[0]];
+  else return Pair{a[p[0]], a[p[1]]};
 }
 
 template <int N>

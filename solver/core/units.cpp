@@ -71,11 +71,10 @@ struct BaseUnit {
 };
 
 constexpr std::array kBaseUnits{
-    BaseUnit{"m", kLength, 2, true},       BaseUnit{"g", kMass, 0, true},
-    BaseUnit{"s", kTime, 6, true},         BaseUnit{"K", kTemperature, 0, true},
-    BaseUnit{"Pa", kPressure, -11, true},  BaseUnit{"bar", kPressure, -6, true},
-    BaseUnit{"J", kEnergy, -5, true},      BaseUnit{"N", kForce, -7, true},
-    BaseUnit{"Hz", kRate, -6, true},       BaseUnit{"cc", kVolume, 0, false},
+    BaseUnit{"m", kLength, 2, true},      BaseUnit{"g", kMass, 0, true},        BaseUnit{"s", kTime, 6, true},
+    BaseUnit{"K", kTemperature, 0, true}, BaseUnit{"Pa", kPressure, -11, true}, BaseUnit{"bar", kPressure, -6, true},
+    BaseUnit{"J", kEnergy, -5, true},     BaseUnit{"N", kForce, -7, true},      BaseUnit{"Hz", kRate, -6, true},
+    BaseUnit{"cc", kVolume, 0, false},
 };
 
 struct Prefix {
@@ -85,9 +84,8 @@ struct Prefix {
 
 // Both the micro sign (U+00B5) and Greek mu (U+03BC) are accepted: they look identical.
 constexpr std::array kPrefixes{
-    Prefix{"n", -9}, Prefix{"u", -6},       Prefix{"\xC2\xB5", -6}, Prefix{"\xCE\xBC", -6},
-    Prefix{"m", -3}, Prefix{"c", -2},       Prefix{"k", 3},         Prefix{"M", 6},
-    Prefix{"G", 9},
+    Prefix{"n", -9}, Prefix{"u", -6}, Prefix{"\xC2\xB5", -6}, Prefix{"\xCE\xBC", -6}, Prefix{"m", -3},
+    Prefix{"c", -2}, Prefix{"k", 3},  Prefix{"M", 6},         Prefix{"G", 9},
 };
 
 /// A unit expression reduced to its dimension and power of ten.
@@ -191,8 +189,7 @@ class UnitParser {
       const std::string_view symbol = read_symbol();
       const auto factor = lookup_symbol(symbol);
       if (!factor) {
-        throw std::invalid_argument("unknown unit symbol " + quoted(symbol) + " in " +
-                                    quoted(whole_));
+        throw std::invalid_argument("unknown unit symbol " + quoted(symbol) + " in " + quoted(whole_));
       }
       accumulate(total, *factor, sign * read_power());
       first = false;
@@ -235,8 +232,7 @@ class UnitParser {
   int read_power() {
     if (peek() == '^') {
       ++pos_;
-      if (!is_digit(peek()) && !((peek() == '-' || peek() == '+') && pos_ + 1 < s_.size() &&
-                                  is_digit(s_[pos_ + 1]))) {
+      if (!is_digit(peek()) && !((peek() == '-' || peek() == '+') && pos_ + 1 < s_.size() && is_digit(s_[pos_ + 1]))) {
         fail("missing exponent after '^'");
       }
       return read_integer();
@@ -284,9 +280,7 @@ class UnitParser {
     return "character " + quoted(rest().substr(0, 1));
   }
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument(what + " in " + quoted(whole_));
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw std::invalid_argument(what + " in " + quoted(whole_)); }
 
   static constexpr int kMaxPower = 12;
   std::string_view s_;

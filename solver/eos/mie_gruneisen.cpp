@@ -55,8 +55,7 @@ void MieGruneisen::state(double rho, double e, double& p, double& c2) const {
   double eta_n1 = 1.0;  // (rho/rho0)^(n-1)
   if (integer_n1_ >= 0)
     for (int k = 0; k < integer_n1_; ++k) eta_n1 *= eta;
-  else
-    eta_n1 = std::pow(eta, n_ - 1.0);
+  else eta_n1 = std::pow(eta, n_ - 1.0);
   p = rho0_ * c0_ * c0_ / n_ * (eta_n1 * eta - 1.0) + gamma_ * rho * e;
   // dP/drho|_E = c0^2 eta^(n-1) + Gamma E;  dP/dE|_rho = Gamma rho.
   c2 = c0_ * c0_ * eta_n1 + gamma_ * e + gamma_ * p / rho;
@@ -68,8 +67,9 @@ double MieGruneisen::energy_from_pressure(double rho, double p) const {
   const double cold = rho0_ * c0_ * c0_ / n_ * (std::pow(rho / rho0_, n_) - 1.0);
   if (gamma_ == 0.0) {
     if (p == cold) return 0.0;
-    throw std::domain_error("mie_gruneisen with gruneisen = 0: the pressure does not depend on E, and the given "
-                            "pressure differs from the cold curve at this density");
+    throw std::domain_error(
+        "mie_gruneisen with gruneisen = 0: the pressure does not depend on E, and the given "
+        "pressure differs from the cold curve at this density");
   }
   return (p - cold) / (gamma_ * rho);
 }
@@ -83,13 +83,21 @@ const scene::BlockSpec& MieGruneisenUsUp::spec() {
       "Mie-Grueneisen on the shock Hugoniot Us = c0 + s up: with x = 1 - rho0/rho, P = P_r + Gamma0 rho0 (E - E_r); "
       "compression: P_r = rho0 c0^2 x / (1 - s x)^2, E_r = P_r x / (2 rho0); expansion (x < 0): the same with s = 0 "
       "(P_r = rho0 c0^2 x, E_r = c0^2 x^2 / 2, continuous slope at rho0). No state beyond rho/rho0 = s/(s-1).",
-      {{"type", KeyKind::Choice, "\"mie_gruneisen_us_up\"", units::dimensionless(), "EOS model name",
+      {{"type",
+        KeyKind::Choice,
+        "\"mie_gruneisen_us_up\"",
+        units::dimensionless(),
+        "EOS model name",
         {"mie_gruneisen_us_up"}},
        {"rho0", KeyKind::Quantity, "", units::density(), "reference density", {}},
        {"c0", KeyKind::Quantity, "", units::velocity(), "Us-up intercept (bulk sound speed at rho0)", {}},
        {"s", KeyKind::Quantity, "", units::dimensionless(), "Us-up slope (>= 0)", {}},
-       {"gruneisen0", KeyKind::Quantity, "", units::dimensionless(),
-        "Grueneisen coefficient at rho0 (Gamma rho = Gamma0 rho0); >= 0", {}}}};
+       {"gruneisen0",
+        KeyKind::Quantity,
+        "",
+        units::dimensionless(),
+        "Grueneisen coefficient at rho0 (Gamma rho = Gamma0 rho0); >= 0",
+        {}}}};
   return s;
 }
 
@@ -130,11 +138,13 @@ void MieGruneisenUsUp::evaluate(const EosBatch& b) const { evaluate_batch(*this,
 double MieGruneisenUsUp::energy_from_pressure(double rho, double p) const {
   double pr, er, dpr, der;
   reference(1.0 - rho0_ / rho, pr, er, dpr, der);
-  if (!std::isfinite(pr)) throw std::domain_error("mie_gruneisen_us_up: density beyond the Hugoniot's limit s/(s-1) rho0");
+  if (!std::isfinite(pr))
+    throw std::domain_error("mie_gruneisen_us_up: density beyond the Hugoniot's limit s/(s-1) rho0");
   if (gamma0_ == 0.0) {
     if (p == pr) return er;
-    throw std::domain_error("mie_gruneisen_us_up with gruneisen0 = 0: the pressure does not depend on E, and the "
-                            "given pressure differs from the reference curve at this density");
+    throw std::domain_error(
+        "mie_gruneisen_us_up with gruneisen0 = 0: the pressure does not depend on E, and the "
+        "given pressure differs from the reference curve at this density");
   }
   return er + (p - pr) / (gamma0_ * rho0_);
 }

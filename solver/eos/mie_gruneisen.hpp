@@ -33,7 +33,10 @@ namespace inchm {
 class MieGruneisen final : public Eos {
  public:
   MieGruneisen(double rho0, double c0, double n, double gamma)
-      : rho0_(rho0), c0_(c0), n_(n), gamma_(gamma),
+      : rho0_(rho0),
+        c0_(c0),
+        n_(n),
+        gamma_(gamma),
         integer_n1_(n == std::floor(n) && n >= 1.0 && n <= 16.0 ? static_cast<int>(n) - 1 : -1) {}
   void evaluate(const EosBatch& batch) const override;
   double energy_from_pressure(double rho, double p) const override;

@@ -13,8 +13,8 @@
 /// into the stencil's first row), so every stage that scatters or gathers works per field
 /// unchanged, and every node loop over node_count() covers all layers.
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace inchm {
@@ -61,23 +61,25 @@ class Grid {
   std::vector<double> mass;        ///< m_i [g]
   std::vector<double> velocity_x;  ///< v_i at time n from particle momentum [cm/us]
   std::vector<double> velocity_y;
-  std::vector<double> force_x;     ///< internal force f_i [g cm/us^2]
+  std::vector<double> force_x;  ///< internal force f_i [g cm/us^2]
   std::vector<double> force_y;
-  std::vector<double> half_x;      ///< v_i at n+1/2 after boundary conditions [cm/us]
+  std::vector<double> half_x;  ///< v_i at n+1/2 after boundary conditions [cm/us]
   std::vector<double> half_y;
-  std::vector<double> delta_x;     ///< v_i^{n+1} - v_i^n after boundary conditions [cm/us]
+  std::vector<double> delta_x;  ///< v_i^{n+1} - v_i^n after boundary conditions [cm/us]
   std::vector<double> delta_y;
   std::vector<std::uint8_t> held;  ///< components advance_nodes held this step (bit 0: x, bit 1: y)
   // Contact only (fields() > 1), empty otherwise:
   std::vector<double> mass_gradient_x;  ///< sum_p m_p dS_ip/dx per field: the body's interface normal [g/cm]
   std::vector<double> mass_gradient_y;
-  std::vector<double> contact_heat;     ///< specific energy the contact gives the particles at this node [cm^2/us^2]
-  std::vector<double> contact_normal_x;  ///< per node (one layer): the heaviest body's unit outward normal, 0 off contact
+  std::vector<double> contact_heat;  ///< specific energy the contact gives the particles at this node [cm^2/us^2]
+  std::vector<double>
+      contact_normal_x;  ///< per node (one layer): the heaviest body's unit outward normal, 0 off contact
   std::vector<double> contact_normal_y;
   std::vector<std::int32_t> contact_ref;  ///< per node (one layer): the field whose normal that is
-  std::vector<double> contact_mass;     ///< per node (one layer): mass of the touching bodies, 0 where none touch [g]
+  std::vector<double> contact_mass;       ///< per node (one layer): mass of the touching bodies, 0 where none touch [g]
   std::vector<std::uint64_t> contact_touching;  ///< per node (one layer): bit f set when body f took part
-  std::vector<double> contact_front;    ///< per field: max over its particles at the node of the domain's reach along its normal [cm]
+  std::vector<double>
+      contact_front;  ///< per field: max over its particles at the node of the domain's reach along its normal [cm]
 
  private:
   double x_min_ = 0, y_min_ = 0, h_ = 1;

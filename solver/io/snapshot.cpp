@@ -73,8 +73,7 @@ const std::set<std::string>& reserved_attribute_names() {
 
 class SnapshotWriter {
  public:
-  SnapshotWriter(const fs::path& final_file, const fs::path& tmp_file)
-      : final_(final_file), tmp_(tmp_file) {}
+  SnapshotWriter(const fs::path& final_file, const fs::path& tmp_file) : final_(final_file), tmp_(tmp_file) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("cannot write snapshot '" + final_.string() + "': " + what);
@@ -103,8 +102,8 @@ class SnapshotWriter {
     const auto check_count = [&](const std::string& name, std::size_t count) {
       if (!first) first.emplace(name, count);
       if (count != first->second) {
-        fail("field '" + name + "' has " + std::to_string(count) + " entries but field '" +
-             first->first + "' has " + std::to_string(first->second));
+        fail("field '" + name + "' has " + std::to_string(count) + " entries but field '" + first->first + "' has " +
+             std::to_string(first->second));
       }
     };
     for (const auto& f : fields) check_count(f.name, f.count);
@@ -130,8 +129,8 @@ class SnapshotWriter {
 
     for (const auto& f : fields) {
       const auto components = static_cast<hsize_t>(f.components);
-      write_dataset(file.get(), f.name, f.count, f.components == 1 ? 0 : components,
-                    H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.data, f.unit);
+      write_dataset(file.get(), f.name, f.count, f.components == 1 ? 0 : components, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                    f.data, f.unit);
     }
     for (const auto& f : int_fields) {
       write_dataset(file.get(), f.name, f.count, 0, H5T_STD_I32LE, H5T_NATIVE_INT32, f.data, "1");
@@ -140,11 +139,9 @@ class SnapshotWriter {
   }
 
  private:
-  void write_scalar(hid_t loc, const std::string& name, hid_t file_type, hid_t memory_type,
-                    const void* value) const {
+  void write_scalar(hid_t loc, const std::string& name, hid_t file_type, hid_t memory_type, const void* value) const {
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle attr(H5Acreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                H5Aclose);
+    Handle attr(H5Acreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     if (!attr.valid() || H5Awrite(attr.get(), memory_type, value) < 0) {
       fail("cannot write attribute '" + name + "'");
     }
@@ -158,26 +155,21 @@ class SnapshotWriter {
     // Fixed-length, NUL-terminated UTF-8 (units may contain "µ"); h5py and ParaView read it.
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
     if (!type.valid() || H5Tset_size(type.get(), value.size() + 1) < 0 ||
-        H5Tset_strpad(type.get(), H5T_STR_NULLTERM) < 0 ||
-        H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
+        H5Tset_strpad(type.get(), H5T_STR_NULLTERM) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
       fail("cannot make a string type for attribute '" + name + "'");
     }
     write_scalar(loc, name, type.get(), type.get(), value.c_str());
   }
 
   /// Rank 1 when @p components is 0, else rank 2 (count × components).
-  void write_dataset(hid_t file, const std::string& name, std::size_t count, hsize_t components,
-                     hid_t file_type, hid_t memory_type, const void* data,
-                     const std::string& unit) const {
+  void write_dataset(hid_t file, const std::string& name, std::size_t count, hsize_t components, hid_t file_type,
+                     hid_t memory_type, const void* data, const std::string& unit) const {
     const hsize_t dims[2] = {static_cast<hsize_t>(count), components};
     Handle space(H5Screate_simple(components == 0 ? 1 : 2, dims, nullptr), H5Sclose);
-    Handle set(H5Dcreate2(file, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                          H5P_DEFAULT),
-               H5Dclose);
+    Handle set(H5Dcreate2(file, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
     if (!set.valid()) fail("cannot create dataset '" + name + "'");
     // An empty selection with a null buffer is not worth HDF5's special cases: just skip it.
-    if (count > 0 &&
-        H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    if (count > 0 && H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
       fail("cannot write dataset '" + name + "'");
     }
     write_string(set.get(), "unit", unit);
@@ -222,8 +214,7 @@ class SnapshotReader {
 
   void read_attributes(hid_t file, SnapshotAttributes& out) const {
     std::vector<std::string> names;
-    if (H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute_name, &names) <
-        0) {
+    if (H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute_name, &names) < 0) {
       fail("cannot list the file attributes");
     }
     bool have_time = false;
@@ -305,12 +296,10 @@ class SnapshotReader {
     if (H5Gget_info(file, &info) < 0) fail("cannot list the datasets");
     std::vector<std::string> names;
     for (hsize_t i = 0; i < info.nlinks; ++i) {
-      const ssize_t size = H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                              H5P_DEFAULT);
+      const ssize_t size = H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
       if (size < 0) fail("cannot list the datasets");
       std::string name(static_cast<std::size_t>(size) + 1, '\0');
-      H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
-                         H5P_DEFAULT);
+      H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
       name.resize(static_cast<std::size_t>(size));
       names.push_back(std::move(name));
     }
@@ -333,8 +322,8 @@ class SnapshotReader {
         fail(what + " has rank " + std::to_string(rank) + "; expected 1 or 2");
       }
       if (reference && dims[0] != reference->second) {
-        fail(what + " has " + std::to_string(dims[0]) + " entries but dataset '" +
-             reference->first + "' has " + std::to_string(reference->second));
+        fail(what + " has " + std::to_string(dims[0]) + " entries but dataset '" + reference->first + "' has " +
+             std::to_string(reference->second));
       }
       if (!reference) reference.emplace(name, dims[0]);
       const std::size_t count = dims[0];
@@ -343,8 +332,8 @@ class SnapshotReader {
       if (cls == H5T_FLOAT) {
         if (dims[1] < 1) fail(what + " has no components");
         std::vector<double> values(count * dims[1]);
-        if (!values.empty() && H5Dread(object.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
-                                       H5P_DEFAULT, values.data()) < 0) {
+        if (!values.empty() &&
+            H5Dread(object.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
           fail("cannot read " + what);
         }
         out.real_fields[name] = std::move(values);
@@ -360,17 +349,14 @@ class SnapshotReader {
   }
 
   /// Integer data of any width (h5py writes int64 by default), checked to fit in 32 bits.
-  std::vector<std::int32_t> read_int32(hid_t set, std::size_t count,
-                                       const std::string& what) const {
+  std::vector<std::int32_t> read_int32(hid_t set, std::size_t count, const std::string& what) const {
     std::vector<long long> wide(count);
-    if (!wide.empty() &&
-        H5Dread(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, wide.data()) < 0) {
+    if (!wide.empty() && H5Dread(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, wide.data()) < 0) {
       fail("cannot read " + what);
     }
     std::vector<std::int32_t> values(count);
     for (std::size_t i = 0; i < count; ++i) {
-      if (wide[i] < std::numeric_limits<std::int32_t>::min() ||
-          wide[i] > std::numeric_limits<std::int32_t>::max()) {
+      if (wide[i] < std::numeric_limits<std::int32_t>::min() || wide[i] > std::numeric_limits<std::int32_t>::max()) {
         fail(what + " has a value that does not fit in 32 bits at index " + std::to_string(i));
       }
       values[i] = static_cast<std::int32_t>(wide[i]);
@@ -394,8 +380,7 @@ class SnapshotReader {
 
 }  // namespace
 
-void write_snapshot(const fs::path& file, const SnapshotAttributes& attributes,
-                    const std::vector<FieldView>& fields,
+void write_snapshot(const fs::path& file, const SnapshotAttributes& attributes, const std::vector<FieldView>& fields,
                     const std::vector<IntFieldView>& int_fields) {
   const QuietHdf5Errors quiet;
   fs::path tmp = file;

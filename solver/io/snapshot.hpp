@@ -48,8 +48,7 @@ struct SnapshotAttributes {
 /// Throws std::runtime_error naming the path on any failure (bad field, HDF5 error, rename
 /// error); the .tmp file is removed. HDF5's own error printing is silenced meanwhile.
 void write_snapshot(const std::filesystem::path& file, const SnapshotAttributes& attributes,
-                    const std::vector<FieldView>& fields,
-                    const std::vector<IntFieldView>& int_fields);
+                    const std::vector<FieldView>& fields, const std::vector<IntFieldView>& int_fields);
 
 /// A snapshot read back into memory.
 struct Snapshot {

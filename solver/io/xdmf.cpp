@@ -21,12 +21,23 @@ std::string xml_escape(std::string_view s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -40,17 +51,16 @@ std::string format_time(double value) {
 }
 
 /// `<DataItem ...>file.h5:/name</DataItem>` for a whole dataset.
-std::string hdf_item(const std::string& h5_file, const std::string& dataset,
-                     const std::string& dimensions, const char* number_type, int precision) {
-  return "<DataItem Dimensions=\"" + dimensions + "\" NumberType=\"" + number_type +
-         "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" +
-         xml_escape(h5_file) + ":/" + xml_escape(dataset) + "</DataItem>";
+std::string hdf_item(const std::string& h5_file, const std::string& dataset, const std::string& dimensions,
+                     const char* number_type, int precision) {
+  return "<DataItem Dimensions=\"" + dimensions + "\" NumberType=\"" + number_type + "\" Precision=\"" +
+         std::to_string(precision) + "\" Format=\"HDF\">" + xml_escape(h5_file) + ":/" + xml_escape(dataset) +
+         "</DataItem>";
 }
 
 constexpr std::array<const char*, 3> kComponentSuffix{"_x", "_y", "_z"};
 
-void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index,
-                const fs::path& xdmf_file) {
+void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index, const fs::path& xdmf_file) {
   const std::string n = std::to_string(entry.particles);
   out << "      <Grid Name=\"step_" << index << "\" GridType=\"Uniform\">\n"
       << "        <Time Value=\"" << format_time(entry.time) << "\"/>\n"
@@ -60,14 +70,12 @@ void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index,
       << "        </Geometry>\n";
   for (const auto& [name, components] : entry.fields) {
     if (components < 1 || components > static_cast<int>(kComponentSuffix.size())) {
-      throw std::runtime_error("cannot write XDMF index '" + xdmf_file.string() + "': field '" +
-                               name + "' has " + std::to_string(components) +
-                               " components (expected 1 to 3)");
+      throw std::runtime_error("cannot write XDMF index '" + xdmf_file.string() + "': field '" + name + "' has " +
+                               std::to_string(components) + " components (expected 1 to 3)");
     }
     if (name == "position") continue;  // already the geometry
     if (components == 1) {
-      out << "        <Attribute Name=\"" << xml_escape(name)
-          << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+      out << "        <Attribute Name=\"" << xml_escape(name) << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
           << "          " << hdf_item(entry.h5_file, name, n, "Float", 8) << "\n"
           << "        </Attribute>\n";
       continue;
@@ -77,18 +85,16 @@ void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index,
       // HyperSlab rows: start, stride, count, each over (particle, component).
       out << "        <Attribute Name=\"" << xml_escape(name + kComponentSuffix[c])
           << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n
-          << " 1\" Type=\"HyperSlab\">\n"
-          << "            <DataItem Dimensions=\"3 2\" NumberType=\"UInt\" Format=\"XML\">0 " << c
-          << " 1 1 " << n << " 1</DataItem>\n"
+          << "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " 1\" Type=\"HyperSlab\">\n"
+          << "            <DataItem Dimensions=\"3 2\" NumberType=\"UInt\" Format=\"XML\">0 " << c << " 1 1 " << n
+          << " 1</DataItem>\n"
           << "            " << hdf_item(entry.h5_file, name, full, "Float", 8) << "\n"
           << "          </DataItem>\n"
           << "        </Attribute>\n";
     }
   }
   for (const auto& name : entry.int_fields) {
-    out << "        <Attribute Name=\"" << xml_escape(name)
-        << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+    out << "        <Attribute Name=\"" << xml_escape(name) << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
         << "          " << hdf_item(entry.h5_file, name, n, "Int", 4) << "\n"
         << "        </Attribute>\n";
   }

@@ -73,7 +73,7 @@ class RodImpact final : public Monitor {
       b.fail("wall", "boundaries." + wall + " must be \"wall\" for a rod_impact monitor");
     axis_ = (side == scene::Side::XMin || side == scene::Side::XMax) ? 0 : 1;
     towards_ = (side == scene::Side::XMin || side == scene::Side::YMin) ? -1.0 : 1.0;
-    wall_ = side == scene::Side::XMin ? scene.x_min
+    wall_ = side == scene::Side::XMin   ? scene.x_min
             : side == scene::Side::XMax ? scene.x_max
             : side == scene::Side::YMin ? scene.y_min
                                         : scene.y_max;
@@ -151,8 +151,8 @@ class RodImpact final : public Monitor {
       if (rebounded_ && s.momentum_to_wall <= 0) period_done_ = true;
     }
     rows_.push_back({t, s.length, s.face_radius, s.momentum_to_wall, s.kinetic});
-    const bool window_done = window_start_ >= 0 && t >= window_start_ + averaging_time_ &&
-                             (!ringing_period_ || left_wall_ || period_done_);
+    const bool window_done =
+        window_start_ >= 0 && t >= window_start_ + averaging_time_ && (!ringing_period_ || left_wall_ || period_done_);
     if (stop_ && window_done) {
       why = "monitor " + name_ + ": rod " + stop_reason_;
       return true;
@@ -174,7 +174,8 @@ class RodImpact final : public Monitor {
         .add("final_length_at_stop_cm", stopped ? length_at_stop_ : last_.length)
         .add("final_length_window_min_cm", averaged ? window_min_ : (stopped ? length_at_stop_ : last_.length))
         .add("final_length_window_max_cm", averaged ? window_max_ : (stopped ? length_at_stop_ : last_.length))
-        .add("final_face_radius_cm", averaged ? window_radius_ / window_time_ : (stopped ? radius_at_stop_ : last_.face_radius))
+        .add("final_face_radius_cm",
+             averaged ? window_radius_ / window_time_ : (stopped ? radius_at_stop_ : last_.face_radius))
         .add("peak_face_radius_cm", peak_face_radius_)
         .add("final_max_radius_cm", last_.max_radius)
         .add("time_of_arrest_us", arrest_time_)

@@ -14,9 +14,9 @@ void compact_one(std::vector<T>& v, const std::vector<std::uint8_t>& keep) {
 }  // namespace
 
 std::vector<std::vector<double>*> ParticleStore::real_fields() {
-  std::vector<std::vector<double>*> fields{&x, &y, &u, &w, &mass, &volume, &density, &energy, &pressure,
-                                           &sound_speed, &half_x, &half_y, &div_n, &stress_half, &visc_q,
-                                           &rho_work, &energy_work, &sound_work};
+  std::vector<std::vector<double>*> fields{&x,       &y,           &u,        &w,           &mass,        &volume,
+                                           &density, &energy,      &pressure, &sound_speed, &half_x,      &half_y,
+                                           &div_n,   &stress_half, &visc_q,   &rho_work,    &energy_work, &sound_work};
   if (has_labels) fields.insert(fields.end(), {&label_x, &label_y});
   if (has_strength)
     fields.insert(fields.end(), {&dev_xx, &dev_yy, &dev_xy, &plastic_strain, &plastic_strain_rate, &dev_half_xx,

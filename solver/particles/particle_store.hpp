@@ -15,14 +15,14 @@ namespace inchm {
 
 struct ParticleStore {
   // State carried from step to step.
-  std::vector<double> x, y;          ///< centre [cm]
-  std::vector<double> u, w;          ///< velocity [cm/us]
-  std::vector<double> mass;          ///< [g] (axisymmetric: the whole torus)
-  std::vector<double> volume;        ///< [cm^3]
-  std::vector<double> density;       ///< rho [g/cm^3]
-  std::vector<double> energy;        ///< specific internal energy E [cm^2/us^2]
-  std::vector<double> pressure;      ///< P [100 GPa]
-  std::vector<double> sound_speed;   ///< c [cm/us]
+  std::vector<double> x, y;            ///< centre [cm]
+  std::vector<double> u, w;            ///< velocity [cm/us]
+  std::vector<double> mass;            ///< [g] (axisymmetric: the whole torus)
+  std::vector<double> volume;          ///< [cm^3]
+  std::vector<double> density;         ///< rho [g/cm^3]
+  std::vector<double> energy;          ///< specific internal energy E [cm^2/us^2]
+  std::vector<double> pressure;        ///< P [100 GPa]
+  std::vector<double> sound_speed;     ///< c [cm/us]
   std::vector<double> half_x, half_y;  ///< shape vector: domain half-widths [cm]
   std::vector<std::int32_t> material;  ///< index into the scene's materials
   std::vector<std::int32_t> id;        ///< stable id, kept through removals (for tracking)
@@ -49,9 +49,9 @@ struct ParticleStore {
   std::vector<double> yield_stress, shear_modulus;            ///< Y, G at n from the strength model [100 GPa]
 
   // Per-step work arrays (not written to snapshots).
-  std::vector<double> div_n;         ///< div v at time n from node velocities [1/us]
-  std::vector<double> stress_half;   ///< P + q at n+1/2 used in force and work [100 GPa]
-  std::vector<double> visc_q;        ///< artificial viscous pressure q at n+1/2 [100 GPa]
+  std::vector<double> div_n;                              ///< div v at time n from node velocities [1/us]
+  std::vector<double> stress_half;                        ///< P + q at n+1/2 used in force and work [100 GPa]
+  std::vector<double> visc_q;                             ///< artificial viscous pressure q at n+1/2 [100 GPa]
   std::vector<double> rho_work, energy_work, sound_work;  ///< predictor scratch
 
   std::size_t size() const { return x.size(); }

@@ -18,18 +18,22 @@ SourceLocation location_of(const toml::source_region& src, const std::string& fi
 std::string kind_name(const KeySpec& k) {
   switch (k.kind) {
     case KeyKind::Quantity:
-      return k.dimension == units::dimensionless() ? "a number"
-                                                   : "a " + units::to_string(k.dimension) +
-                                                         " (number in internal units, or a string with a unit)";
-    case KeyKind::Integer: return "an integer";
-    case KeyKind::Boolean: return "true or false";
+      return k.dimension == units::dimensionless()
+                 ? "a number"
+                 : "a " + units::to_string(k.dimension) + " (number in internal units, or a string with a unit)";
+    case KeyKind::Integer:
+      return "an integer";
+    case KeyKind::Boolean:
+      return "true or false";
     case KeyKind::Choice: {
       std::string s = "one of";
       for (const auto& c : k.choices) s += " \"" + c + "\"";
       return s;
     }
-    case KeyKind::Text: return "a string";
-    case KeyKind::QuantityList: return "an array of " + units::to_string(k.dimension) + " values";
+    case KeyKind::Text:
+      return "a string";
+    case KeyKind::QuantityList:
+      return "an array of " + units::to_string(k.dimension) + " values";
   }
   return "?";
 }
@@ -49,11 +53,8 @@ double quantity_from(const toml::node& node, const KeySpec& k, const std::string
   throw InputError(where, "key '" + key_path + "' expects " + kind_name(k));
 }
 
-Value value_from(const toml::node& node, const KeySpec& k, const std::string& key_path,
-                 const SourceLocation& where) {
-  auto wrong = [&]() -> InputError {
-    return InputError(where, "key '" + key_path + "' expects " + kind_name(k));
-  };
+Value value_from(const toml::node& node, const KeySpec& k, const std::string& key_path, const SourceLocation& where) {
+  auto wrong = [&]() -> InputError { return InputError(where, "key '" + key_path + "' expects " + kind_name(k)); };
   switch (k.kind) {
     case KeyKind::Quantity: {
       const double x = quantity_from(node, k, key_path, where);
@@ -151,8 +152,7 @@ std::string Block::to_toml() const {
         },
         it->second);
     std::string comment;
-    if ((k.kind == KeyKind::Quantity || k.kind == KeyKind::QuantityList) &&
-        !(k.dimension == units::dimensionless()))
+    if ((k.kind == KeyKind::Quantity || k.kind == KeyKind::QuantityList) && !(k.dimension == units::dimensionless()))
       comment = units::internal_unit_name(k.dimension);
     if (!was_given(k.name)) comment += comment.empty() ? "default" : ", default";
     if (!comment.empty()) os << "  # " << comment;
@@ -161,8 +161,8 @@ std::string Block::to_toml() const {
   return os.str();
 }
 
-Block read_block(const toml::table& table, const BlockSpec& spec, const std::string& file,
-                 const std::string& path, const std::vector<std::string>& ignore) {
+Block read_block(const toml::table& table, const BlockSpec& spec, const std::string& file, const std::string& path,
+                 const std::vector<std::string>& ignore) {
   Block block(&spec, path);
   block.set_location(location_of(table.source(), file));
   auto key_path = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
@@ -184,8 +184,8 @@ Block read_block(const toml::table& table, const BlockSpec& spec, const std::str
   for (const auto& k : spec.keys) {
     if (table.contains(k.name)) continue;
     if (k.default_value.empty())
-      throw InputError(block.location(), "missing required key '" + key_path(k.name) + "': " + k.doc +
-                                             " (expected " + kind_name(k) + ")");
+      throw InputError(block.location(), "missing required key '" + key_path(k.name) + "': " + k.doc + " (expected " +
+                                             kind_name(k) + ")");
     // Defaults are TOML literals, parsed the same way as user input.
     auto parsed = toml::parse("v = " + k.default_value);
     block.set(k.name, value_from(*parsed.get("v"), k, key_path(k.name), block.location()), block.location(), false);
@@ -209,19 +209,29 @@ std::string block_reference_markdown(const BlockSpec& spec) {
   for (const auto& k : spec.keys) {
     std::string type;
     switch (k.kind) {
-      case KeyKind::Quantity: type = "number"; break;
-      case KeyKind::Integer: type = "integer"; break;
-      case KeyKind::Boolean: type = "boolean"; break;
+      case KeyKind::Quantity:
+        type = "number";
+        break;
+      case KeyKind::Integer:
+        type = "integer";
+        break;
+      case KeyKind::Boolean:
+        type = "boolean";
+        break;
       case KeyKind::Choice: {
         type = "one of:";
         for (const auto& c : k.choices) type += " `" + c + "`";
         break;
       }
-      case KeyKind::Text: type = "string"; break;
-      case KeyKind::QuantityList: type = "array of numbers"; break;
+      case KeyKind::Text:
+        type = "string";
+        break;
+      case KeyKind::QuantityList:
+        type = "array of numbers";
+        break;
     }
-    const bool has_unit = (k.kind == KeyKind::Quantity || k.kind == KeyKind::QuantityList) &&
-                          !(k.dimension == units::dimensionless());
+    const bool has_unit =
+        (k.kind == KeyKind::Quantity || k.kind == KeyKind::QuantityList) && !(k.dimension == units::dimensionless());
     os << "| `" << k.name << "` | " << type << " | "
        << (k.default_value.empty() ? "**required**" : "`" + k.default_value + "`") << " | "
        << (has_unit ? units::to_string(k.dimension) + " [" + units::internal_unit_name(k.dimension) + "]" : "–")

@@ -57,8 +57,8 @@ class Block {
 /// Validate `table` against `spec`: unknown keys, wrong types, wrong units, bad choices and
 /// missing required keys are InputErrors naming file, line, column and key. `ignore` lists
 /// sub-table keys that the caller reads itself (e.g. "eos", "shape").
-Block read_block(const toml::table& table, const BlockSpec& spec, const std::string& file,
-                 const std::string& path, const std::vector<std::string>& ignore = {});
+Block read_block(const toml::table& table, const BlockSpec& spec, const std::string& file, const std::string& path,
+                 const std::vector<std::string>& ignore = {});
 
 /// Markdown reference of a block table (for docs/scene_reference.md).
 std::string block_reference_markdown(const BlockSpec& spec);

@@ -22,11 +22,11 @@ enum class KeyKind {
 
 /// One declared key of a scene block.
 struct KeySpec {
-  std::string name;               ///< key inside its block
+  std::string name;  ///< key inside its block
   KeyKind kind = KeyKind::Quantity;
-  std::string default_value;      ///< TOML literal of the default; empty means required
-  units::Dimension dimension{};   ///< for Quantity and QuantityList
-  std::string doc;                ///< one line for the reference
+  std::string default_value;           ///< TOML literal of the default; empty means required
+  units::Dimension dimension{};        ///< for Quantity and QuantityList
+  std::string doc;                     ///< one line for the reference
   std::vector<std::string> choices{};  ///< for Choice
 };
 

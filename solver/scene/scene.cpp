@@ -6,8 +6,8 @@
 
 #include "eos/eos.hpp"
 #include "scene/scene_specs.hpp"
-#include "strength/strength.hpp"
 #include "sources/body_force.hpp"
+#include "strength/strength.hpp"
 
 namespace inchm::scene {
 namespace {
@@ -83,7 +83,9 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
   if (type == "rectangle") spec = &specs::rectangle();
   else if (type == "disc") spec = &specs::disc();
   else if (type == "polygon") spec = &specs::polygon();
-  else throw InputError(where_of(*type_node, file), "'" + path + ".type' must be \"rectangle\", \"disc\" or \"polygon\", got \"" + type + "\"");
+  else
+    throw InputError(where_of(*type_node, file),
+                     "'" + path + ".type' must be \"rectangle\", \"disc\" or \"polygon\", got \"" + type + "\"");
 
   Block block = read_block(t, *spec, file, path, {"subtract"});
   Region r;
@@ -99,12 +101,14 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
     if (!(r.params[2] > r.params[3]) || r.params[3] < 0) block.fail("radius", "need radius > inner_radius >= 0");
   } else {
     r.params = block.reals("points");
-    if (r.params.size() < 6 || r.params.size() % 2) block.fail("points", "expected x0, y0, x1, y1, ... with at least 3 vertices");
+    if (r.params.size() < 6 || r.params.size() % 2)
+      block.fail("points", "expected x0, y0, x1, y1, ... with at least 3 vertices");
   }
   blocks.push_back(std::move(block));
   if (const toml::node* sub = t.get("subtract")) {
     const auto* arr = sub->as_array();
-    if (!arr) throw InputError(where_of(*sub, file), "'" + path + ".subtract' must be an array of tables [[...subtract]]");
+    if (!arr)
+      throw InputError(where_of(*sub, file), "'" + path + ".subtract' must be an array of tables [[...subtract]]");
     for (std::size_t k = 0; k < arr->size(); ++k) {
       const auto* st = arr->get(k)->as_table();
       if (!st) throw InputError(where_of(*arr->get(k), file), "'" + path + ".subtract' entries must be tables");
@@ -121,8 +125,7 @@ std::optional<Block> read_strength(const toml::table& material, const std::strin
   if (!material.get("strength")) return std::nullopt;
   const auto& table = sub_table(material, "strength", path, file);
   const toml::node* type = table.get("type");
-  if (!type || !type->is_string())
-    throw InputError(where_of(table, file), "'" + path + ".strength.type' is required");
+  if (!type || !type->is_string()) throw InputError(where_of(table, file), "'" + path + ".strength.type' is required");
   const std::string name = type->as_string()->get();
   const auto& reg = strength_registry();
   auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == name; });
@@ -157,10 +160,14 @@ int whole_cells(double extent, double h, const Block& grid, const std::string& k
 
 const char* side_name(Side s) {
   switch (s) {
-    case Side::XMin: return "x_min";
-    case Side::XMax: return "x_max";
-    case Side::YMin: return "y_min";
-    case Side::YMax: return "y_max";
+    case Side::XMin:
+      return "x_min";
+    case Side::XMax:
+      return "x_max";
+    case Side::YMin:
+      return "y_min";
+    case Side::YMax:
+      return "y_max";
   }
   return "?";
 }
@@ -187,7 +194,8 @@ bool Region::contains(double x, double y) const {
 
 std::array<double, 4> Region::bounds() const {
   if (type == "rectangle") return {params[0], params[1], params[2], params[3]};
-  if (type == "disc") return {params[0] - params[2], params[0] + params[2], params[1] - params[2], params[1] + params[2]};
+  if (type == "disc")
+    return {params[0] - params[2], params[0] + params[2], params[1] - params[2], params[1] + params[2]};
   std::array<double, 4> b{params[0], params[0], params[1], params[1]};
   for (std::size_t k = 0; k < params.size(); k += 2) {
     b[0] = std::min(b[0], params[k]);
@@ -216,13 +224,14 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   Scene s;
   s.file = file;
   s.overrides = overrides;
-  const std::vector<std::string> known{"run",    "grid",      "numerics", "viscosity", "boundaries",
-                                       "output", "materials", "bodies",   "body_force", "monitors", "contact"};
+  const std::vector<std::string> known{"run",       "grid",   "numerics",   "viscosity", "boundaries", "output",
+                                       "materials", "bodies", "body_force", "monitors",  "contact"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
-      throw InputError(where_of(node, file), "unknown block '" + std::string(key.str()) +
-                                                 "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
-                                                 "bodies, body_force, monitors, contact)");
+      throw InputError(where_of(node, file),
+                       "unknown block '" + std::string(key.str()) +
+                           "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
+                           "bodies, body_force, monitors, contact)");
   }
   auto table_or_empty = [&](const std::string& name, bool required) -> const toml::table& {
     static const toml::table empty;
@@ -261,7 +270,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   if (!(s.y_max > s.y_min)) s.grid.fail("y_max", "must be greater than y_min");
   s.cells_x = whole_cells(s.x_max - s.x_min, s.cell, s.grid, "x_max");
   s.cells_y = whole_cells(s.y_max - s.y_min, s.cell, s.grid, "y_max");
-  if (s.geometry.axisymmetric() && s.y_min != 0.0) s.grid.fail("y_min", "an axisymmetric grid starts at the axis: y_min = 0");
+  if (s.geometry.axisymmetric() && s.y_min != 0.0)
+    s.grid.fail("y_min", "an axisymmetric grid starts at the axis: y_min = 0");
 
   // Numerics.
   s.shape = s.numerics.text("shape") == "linear" ? ShapeKind::Linear : ShapeKind::Gimp;
@@ -313,8 +323,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
       mb.fail("name", "duplicate material name '" + name + "'");
     const auto& eos_table = sub_table(t, "eos", path, file);
     const toml::node* type = eos_table.get("type");
-    if (!type || !type->is_string())
-      throw InputError(where_of(eos_table, file), "'" + path + ".eos.type' is required");
+    if (!type || !type->is_string()) throw InputError(where_of(eos_table, file), "'" + path + ".eos.type' is required");
     const std::string eos_name = type->as_string()->get();
     const auto& reg = eos_registry();
     auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_name; });
@@ -357,7 +366,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
       body.energy_given = kind;
       body.energy_value = bb.real(key);
       if (body.energy_value < 0) bb.fail(key, "must be >= 0");
-      if (given > 1) bb.fail(key, "give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy");
+      if (given > 1)
+        bb.fail(key, "give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy");
     }
     const auto& v = bb.reals("velocity");
     if (v.size() != 2) bb.fail("velocity", "expected [u, w]");
@@ -401,10 +411,12 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     if (!(s.contact->real("gap_tolerance") >= 0.0 && s.contact->real("gap_tolerance") <= 1.0))
       s.contact->fail("gap_tolerance", "must be between 0 and 1 (cells)");
     if (s.bodies.size() < 2)
-      throw InputError(where_of(*ct, file), "[contact] needs at least two bodies (each body gets its own velocity field)");
+      throw InputError(where_of(*ct, file),
+                       "[contact] needs at least two bodies (each body gets its own velocity field)");
     if (s.bodies.size() > 64)
-      throw InputError(where_of(*ct, file), "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +
-                                                std::to_string(s.bodies.size()));
+      throw InputError(where_of(*ct, file),
+                       "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +
+                           std::to_string(s.bodies.size()));
   }
 
   // Monitors (optional): [[monitors]] tables, each with its type's keys.
@@ -471,9 +483,11 @@ std::string scene_reference_markdown() {
   os << "A shape may subtract others: `[[bodies.shape.subtract]]` tables with the same keys as a shape.\n";
   os << "\nOptional `[body_force]` block (absent: no body force), one of:\n\n";
   for (const BlockSpec* b : {&specs::gravity(), &specs::manufactured_wave()}) os << block_reference_markdown(*b);
-  os << "\n## Monitors\n\nMeasurements during the run: `[[monitors]]` tables; their numbers go to summary.json `metrics`.\n\n";
+  os << "\n## Monitors\n\nMeasurements during the run: `[[monitors]]` tables; their numbers go to summary.json "
+        "`metrics`.\n\n";
   os << block_reference_markdown(specs::rod_impact());
-  os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they touch).\n\n";
+  os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they "
+        "touch).\n\n";
   os << block_reference_markdown(specs::contact());
   return os.str();
 }

@@ -31,8 +31,8 @@ struct BoundarySetting {
 
 /// A 2D region: a primitive minus any number of subtracted regions.
 struct Region {
-  std::string type;             ///< rectangle | disc | polygon
-  std::vector<double> params;   ///< rectangle: x0 x1 y0 y1; disc: cx cy r r_inner; polygon: x0 y0 x1 y1 ...
+  std::string type;            ///< rectangle | disc | polygon
+  std::vector<double> params;  ///< rectangle: x0 x1 y0 y1; disc: cx cy r r_inner; polygon: x0 y0 x1 y1 ...
   std::vector<Region> subtract;
   bool contains(double x, double y) const;
   /// Bounding box {x0, x1, y0, y1}.
@@ -45,12 +45,12 @@ struct BodySetting {
   Region region;
   double density = 0;
   enum class EnergyGiven { None, Pressure, Specific, Total } energy_given = EnergyGiven::None;
-  double energy_value = 0;      ///< pressure [100 GPa], E [cm^2/us^2] or total [g cm^2/us^2]
+  double energy_value = 0;  ///< pressure [100 GPa], E [cm^2/us^2] or total [g cm^2/us^2]
   double velocity_x = 0, velocity_y = 0;
-  double radial_velocity = 0;   ///< added along (r - centre)/|r - centre| [cm/us]
+  double radial_velocity = 0;  ///< added along (r - centre)/|r - centre| [cm/us]
   double centre_x = 0, centre_y = 0;
-  int particles_per_cell = 2;   ///< per direction
-  double perturbation = 0;      ///< random offset, fraction of the particle spacing
+  int particles_per_cell = 2;  ///< per direction
+  double perturbation = 0;     ///< random offset, fraction of the particle spacing
   long seed = 1;
 };
 
@@ -61,8 +61,8 @@ struct Scene {
   std::vector<Block> material_blocks, eos_blocks, body_blocks, shape_blocks;
   /// [materials.strength] per material; empty where the material has no strength (a fluid).
   std::vector<std::optional<Block>> strength_blocks;
-  Block body_force;              ///< [body_force], when body_force_type is not empty
-  std::string body_force_type;   ///< "gravity" | "manufactured_wave" | "" (none)
+  Block body_force;                   ///< [body_force], when body_force_type is not empty
+  std::string body_force_type;        ///< "gravity" | "manufactured_wave" | "" (none)
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::vector<std::string> overrides;

@@ -25,7 +25,9 @@ const std::vector<std::string> kSideKinds{"wall", "symmetry", "axis", "outflow",
 }  // namespace
 
 const BlockSpec& run() {
-  static const BlockSpec s{"run", "Time control.",
+  static const BlockSpec s{
+      "run",
+      "Time control.",
       {q("end_time", "", units::time(), "simulated time to stop at"),
        q("cfl", "0.4", units::dimensionless(), "Courant number: dt = cfl * h / max(c + |v| + viscous signal speed)"),
        q("max_dt", "1e30", units::time(), "upper bound on the time step"),
@@ -39,7 +41,9 @@ const BlockSpec& run() {
 }
 
 const BlockSpec& grid() {
-  static const BlockSpec s{"grid", "The fixed Eulerian grid. Axisymmetric: x along the axis, y = radius (y_min = 0).",
+  static const BlockSpec s{
+      "grid",
+      "The fixed Eulerian grid. Axisymmetric: x along the axis, y = radius (y_min = 0).",
       {c("geometry", "\"planar\"", {"planar", "axisymmetric"}, "planar (unit depth) or axisymmetric (tori)"),
        q("x_min", "", units::length(), "left edge"), q("x_max", "", units::length(), "right edge"),
        q("y_min", "", units::length(), "bottom edge"), q("y_max", "", units::length(), "top edge"),
@@ -48,7 +52,9 @@ const BlockSpec& grid() {
 }
 
 const BlockSpec& numerics() {
-  static const BlockSpec s{"numerics", "Scheme choices.",
+  static const BlockSpec s{
+      "numerics",
+      "Scheme choices.",
       {c("shape", "\"gimp\"", {"gimp", "linear"},
          "shape functions: gimp = hats integrated over the particle domain (default); linear = point values"),
        q("flip", "1.0", units::dimensionless(),
@@ -58,7 +64,8 @@ const BlockSpec& numerics() {
        q("shock_share", "0.1", units::dimensionless(),
          "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)"),
        c("smoothing_energy", "\"internal\"", {"internal", "ledger"},
-         "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the ledger"),
+         "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the "
+         "ledger"),
        b("time_centred_pressure", "true",
          "use a half-step predictor pressure in force and work (second order in time); false = pressure at n"),
        c("half_step_velocity", "\"grid\"", {"grid", "reprojected"},
@@ -71,7 +78,8 @@ const BlockSpec& numerics() {
 }
 
 const BlockSpec& viscosity() {
-  static const BlockSpec s{"viscosity",
+  static const BlockSpec s{
+      "viscosity",
       "Artificial viscosity, only in compression: q = linear c h rho |div v| + quadratic h^2 rho (div v)^2.",
       {q("linear", "0.2", units::dimensionless(), "linear coefficient c_lin"),
        q("quadratic", "2.0", units::dimensionless(), "quadratic coefficient c_quad")}};
@@ -79,8 +87,10 @@ const BlockSpec& viscosity() {
 }
 
 const BlockSpec& boundaries() {
-  static const BlockSpec s{"boundaries",
-      "Per side: wall (reflecting; free slip unless given a Coulomb friction coefficient), symmetry (same as wall), axis (y_min of an axisymmetric grid), "
+  static const BlockSpec s{
+      "boundaries",
+      "Per side: wall (reflecting; free slip unless given a Coulomb friction coefficient), symmetry (same as wall), "
+      "axis (y_min of an axisymmetric grid), "
       "outflow (particles leaving are removed and booked in the ledger), piston (prescribed normal velocity).",
       {c("x_min", "\"wall\"", kSideKinds, "left side"), c("x_max", "\"wall\"", kSideKinds, "right side"),
        c("y_min", "\"wall\"", kSideKinds, "bottom side"), c("y_max", "\"wall\"", kSideKinds, "top side"),
@@ -91,12 +101,15 @@ const BlockSpec& boundaries() {
        q("x_min_friction", "0", units::dimensionless(), "wall at x_min: Coulomb friction coefficient (0 = free slip)"),
        q("x_max_friction", "0", units::dimensionless(), "wall at x_max: Coulomb friction coefficient (0 = free slip)"),
        q("y_min_friction", "0", units::dimensionless(), "wall at y_min: Coulomb friction coefficient (0 = free slip)"),
-       q("y_max_friction", "0", units::dimensionless(), "wall at y_max: Coulomb friction coefficient (0 = free slip)")}};
+       q("y_max_friction", "0", units::dimensionless(),
+         "wall at y_max: Coulomb friction coefficient (0 = free slip)")}};
   return s;
 }
 
 const BlockSpec& output() {
-  static const BlockSpec s{"output", "What the run writes besides summary.json (the final state is always written).",
+  static const BlockSpec s{
+      "output",
+      "What the run writes besides summary.json (the final state is always written).",
       {l("times", "[]", units::time(), "snapshot times (fields/*.h5)"),
        q("interval", "0", units::time(), "also a snapshot every interval (0 = off)"),
        i("history_interval", "10", "steps between history.csv rows (the first and last step are always written)")}};
@@ -104,7 +117,8 @@ const BlockSpec& output() {
 }
 
 const BlockSpec& material() {
-  static const BlockSpec s{"materials",
+  static const BlockSpec s{
+      "materials",
       "A material: a name, an EOS sub-table [materials.eos] with its type and, for a solid, a strength sub-table "
       "[materials.strength] with its type (absent: a fluid, no stress deviator).",
       {t("name", "", "material name, used by bodies")}};
@@ -112,7 +126,8 @@ const BlockSpec& material() {
 }
 
 const BlockSpec& body() {
-  static const BlockSpec s{"bodies",
+  static const BlockSpec s{
+      "bodies",
       "A region filled with particles of one material; later bodies replace earlier ones where they overlap. "
       "Give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy (none: E = 0).",
       {t("material", "", "material name"), q("density", "", units::density(), "initial density"),
@@ -121,7 +136,8 @@ const BlockSpec& body() {
        q("total_internal_energy", "0", units::energy(),
          "internal energy spread evenly per mass over the body (Sedov-type deposits; axisymmetric: whole torus)"),
        l("velocity", "[0, 0]", units::velocity(), "initial velocity [u, w]"),
-       q("radial_velocity", "0", units::velocity(), "added velocity along the direction from centre (negative: inward)"),
+       q("radial_velocity", "0", units::velocity(),
+         "added velocity along the direction from centre (negative: inward)"),
        l("centre", "[0, 0]", units::length(), "centre for radial_velocity"),
        i("particles_per_cell", "2", "particles per cell per direction (2 = 4 per cell at the quarter points)"),
        q("perturbation", "0", units::dimensionless(), "random offset of each particle, fraction of its spacing"),
@@ -130,29 +146,35 @@ const BlockSpec& body() {
 }
 
 const BlockSpec& rectangle() {
-  static const BlockSpec s{"bodies.shape (type = \"rectangle\")", "Axis-aligned rectangle.",
-      {c("type", "", {"rectangle"}, "shape type"), q("x_min", "", units::length(), "left"),
-       q("x_max", "", units::length(), "right"), q("y_min", "", units::length(), "bottom"),
-       q("y_max", "", units::length(), "top")}};
+  static const BlockSpec s{"bodies.shape (type = \"rectangle\")",
+                           "Axis-aligned rectangle.",
+                           {c("type", "", {"rectangle"}, "shape type"), q("x_min", "", units::length(), "left"),
+                            q("x_max", "", units::length(), "right"), q("y_min", "", units::length(), "bottom"),
+                            q("y_max", "", units::length(), "top")}};
   return s;
 }
 
 const BlockSpec& disc() {
-  static const BlockSpec s{"bodies.shape (type = \"disc\")", "Disc or annulus (in axisymmetric geometry: a sphere or shell).",
+  static const BlockSpec s{
+      "bodies.shape (type = \"disc\")",
+      "Disc or annulus (in axisymmetric geometry: a sphere or shell).",
       {c("type", "", {"disc"}, "shape type"), l("centre", "[0, 0]", units::length(), "centre [x, y]"),
        q("radius", "", units::length(), "outer radius"), q("inner_radius", "0", units::length(), "inner radius")}};
   return s;
 }
 
 const BlockSpec& polygon() {
-  static const BlockSpec s{"bodies.shape (type = \"polygon\")", "Simple polygon (even-odd rule).",
+  static const BlockSpec s{
+      "bodies.shape (type = \"polygon\")",
+      "Simple polygon (even-odd rule).",
       {c("type", "", {"polygon"}, "shape type"),
        l("points", "", units::length(), "vertices as a flat list x0, y0, x1, y1, ... (at least 3)")}};
   return s;
 }
 
 const BlockSpec& gravity() {
-  static const BlockSpec s{"body_force (type = \"gravity\")",
+  static const BlockSpec s{
+      "body_force (type = \"gravity\")",
       "Uniform gravity: rho g in the momentum equation (node force sum_p S_ip m_p g; its work is booked as "
       "body_force_work). Axisymmetric: along the axis only.",
       {c("type", "", {"gravity"}, "body-force model"),
@@ -161,7 +183,8 @@ const BlockSpec& gravity() {
 }
 
 const BlockSpec& manufactured_wave() {
-  static const BlockSpec s{"body_force (type = \"manufactured_wave\")",
+  static const BlockSpec s{
+      "body_force (type = \"manufactured_wave\")",
       "Source of the manufactured solution x = X + A (1 - cos omega t) (sin kX cos kY, cos kX sin kY) of an "
       "isentropic ideal gas (verification/mms): g = Du/Dt + grad p / rho at each particle's label X. The scene must "
       "match it: ideal gas with this gamma, bodies at rest with this density and pressure, wall/axis sides on "
@@ -169,7 +192,8 @@ const BlockSpec& manufactured_wave() {
       {c("type", "", {"manufactured_wave"}, "body-force model"),
        q("amplitude", "1e-4", units::length(), "A: displacement amplitude (the displacement peaks at 2 A)"),
        q("angular_frequency", "6.283185307179586", units::rate(), "omega"),
-       q("wavenumber", "3.141592653589793", units::Dimension{-1, 0, 0, 0}, "k; the sides must lie on multiples of pi / k"),
+       q("wavenumber", "3.141592653589793", units::Dimension{-1, 0, 0, 0},
+         "k; the sides must lie on multiples of pi / k"),
        q("gamma", "1.4", units::dimensionless(), "ratio of specific heats of the gas (must match the material)"),
        q("density", "1.0", units::density(), "rho0 of the gas at rest (must match the bodies)"),
        q("pressure", "1.0", units::pressure(), "p0 of the gas at rest (must match the bodies)")}};
@@ -177,7 +201,8 @@ const BlockSpec& manufactured_wave() {
 }
 
 const BlockSpec& rod_impact() {
-  static const BlockSpec s{"monitors (type = \"rod_impact\")",
+  static const BlockSpec s{
+      "monitors (type = \"rod_impact\")",
       "A rod hitting a rigid wall (Taylor test): length along the wall normal, impact-face radius, time of arrest, "
       "final profile (rod_profile.csv) and history (rod_history.csv); summary.json metrics.<name>. Can end the run "
       "once the rod is at rest or has left the wall (checked after arrest, i.e. once its momentum towards the wall "
@@ -202,7 +227,8 @@ const BlockSpec& rod_impact() {
 }
 
 const BlockSpec& contact() {
-  static const BlockSpec s{"contact",
+  static const BlockSpec s{
+      "contact",
       "Contact between bodies (M6). With this block every body moves on its own velocity field on the "
       "grid; where two or more bodies share a node and their particle domains touch (gap_check), the normal "
       "of their interface comes from the bodies' mass gradients and approaching normal velocities are made "

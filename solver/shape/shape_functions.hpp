@@ -55,8 +55,8 @@ inline double hat_integral(double xi) {
 /// where free-surface particles carry normal stress). Both forms are the same in exact
 /// arithmetic; gas scenes keep the original arithmetic so their results stay bit-identical.
 inline int shape_weights_1d(ShapeKind kind, double xp, double l, double x0, double h, int& first,
-                     std::array<double, kMaxNodes1d>& w, std::array<double, kMaxNodes1d>& dw,
-                     bool exact_edges = false) {
+                            std::array<double, kMaxNodes1d>& w, std::array<double, kMaxNodes1d>& dw,
+                            bool exact_edges = false) {
   w.fill(0.0);
   dw.fill(0.0);
   const double inv_h = 1.0 / h;
@@ -169,8 +169,8 @@ struct ShapeWeights {
 
 inline ShapeWeights weights_of(const ShapeCache& sc, std::size_t p) {
   const std::size_t o = p * kMaxNodes1d;
-  return {sc.first_i[p], sc.first_j[p], sc.count_i[p], sc.count_j[p],
-          &sc.wx[o],     &sc.dwx[o],    &sc.wy[o],     &sc.dwy[o],   &sc.wy_area[o]};
+  return {sc.first_i[p], sc.first_j[p], sc.count_i[p], sc.count_j[p], &sc.wx[o],
+          &sc.dwx[o],    &sc.wy[o],     &sc.dwy[o],    &sc.wy_area[o]};
 }
 
 }  // namespace inchm

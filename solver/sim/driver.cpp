@@ -53,9 +53,9 @@ Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& b) {
   const double py =
       now.momentum_y + l.outflow_momentum_y - b.momentum_y - l.boundary_impulse_y - l.body_force_impulse_y;
   out.momentum_error = std::hypot(px, py);
-  out.energy_imbalance = now.total_energy() - (b.energy + l.boundary_work - l.outflow_energy - l.smoothing_to_ledger +
-                                               l.energy_floor_added + l.body_force_work + l.contact_work +
-                                               l.contact_heat);
+  out.energy_imbalance =
+      now.total_energy() - (b.energy + l.boundary_work - l.outflow_energy - l.smoothing_to_ledger +
+                            l.energy_floor_added + l.body_force_work + l.contact_work + l.contact_heat);
   const double scale = std::max({std::abs(b.energy), std::abs(now.total_energy()), 1e-300});
   out.energy_error_rel = out.energy_imbalance / scale;
   return out;
@@ -90,11 +90,11 @@ class OutputFolder {
              << t.momentum_y << ',' << t.kinetic_energy << ',' << t.internal_energy << ',' << t.total_energy() << ','
              << l.boundary_work << ',' << l.boundary_impulse_x << ',' << l.boundary_impulse_y << ','
              << l.smoothing_dissipation << ',' << l.smoothing_to_ledger << ',' << l.transfer_mismatch << ','
-             << l.outflow_mass << ',' << l.outflow_momentum_x << ',' << l.outflow_momentum_y << ','
-             << l.outflow_energy << ',' << l.energy_floor_added << ',' << l.energy_floor_count << ','
-             << bal.energy_imbalance << ',' << t.particles << ',' << l.body_force_work << ','
-             << l.body_force_impulse_x << ',' << l.body_force_impulse_y << ',' << l.friction_work << ','
-             << l.contact_work << ',' << l.contact_heat << '\n';
+             << l.outflow_mass << ',' << l.outflow_momentum_x << ',' << l.outflow_momentum_y << ',' << l.outflow_energy
+             << ',' << l.energy_floor_added << ',' << l.energy_floor_count << ',' << bal.energy_imbalance << ','
+             << t.particles << ',' << l.body_force_work << ',' << l.body_force_impulse_x << ','
+             << l.body_force_impulse_y << ',' << l.friction_work << ',' << l.contact_work << ',' << l.contact_heat
+             << '\n';
     for (std::size_t m = 0; m + 1 < sums.size(); ++m) {
       const auto& s = sums[m];
       materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ','
@@ -298,12 +298,13 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool with
     // an initial state may omit them (unstressed, no plastic strain).
     if (snap.real_fields.count("stress_deviator")) {
       const auto& d = field("stress_deviator", 3);
-      for (std::size_t p = 0; p < n; ++p) ps.dev_xx[p] = d[3 * p], ps.dev_yy[p] = d[3 * p + 1], ps.dev_xy[p] = d[3 * p + 2];
+      for (std::size_t p = 0; p < n; ++p)
+        ps.dev_xx[p] = d[3 * p], ps.dev_yy[p] = d[3 * p + 1], ps.dev_xy[p] = d[3 * p + 2];
     } else if (with_ledger) {
       throw InputError(where, "restart dump has no dataset 'stress_deviator' (the scene has a strength model)");
     }
-    for (auto [name, target] : {std::pair{"plastic_strain", &ps.plastic_strain},
-                                std::pair{"plastic_strain_rate", &ps.plastic_strain_rate}}) {
+    for (auto [name, target] :
+         {std::pair{"plastic_strain", &ps.plastic_strain}, std::pair{"plastic_strain_rate", &ps.plastic_strain_rate}}) {
       if (snap.real_fields.count(name)) *target = field(name, 1);
       else if (with_ledger) throw InputError(where, std::string("restart dump has no dataset '") + name + "'");
     }
@@ -377,8 +378,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   if (options.restart_file.empty()) {
     base = {start_sums.mass, start_sums.momentum_x, start_sums.momentum_y, start_sums.total_energy(), 0};
     for (std::size_t p = 0; p < sim.particles.size(); ++p)
-      base.momentum_scale += sim.particles.mass[p] *
-                             (std::hypot(sim.particles.u[p], sim.particles.w[p]) + sim.particles.sound_speed[p]);
+      base.momentum_scale +=
+          sim.particles.mass[p] * (std::hypot(sim.particles.u[p], sim.particles.w[p]) + sim.particles.sound_speed[p]);
   }
   // Monitors measure from the state this run starts from (a restart starts them afresh).
   auto monitors = make_monitors(scene, sim);
@@ -389,9 +390,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   {
     std::ostringstream eff;
     eff << scene.effective_toml() << "\n[provenance]\nrevision = \"" << INCHM_GIT_REVISION << "\"\nversion = \""
-        << INCHM_VERSION << "\"\nthreads = " << threads << "\nparticles = " << sim.particles.size()
-        << "\nrestart = \"" << options.restart_file << "\"\ninitial_state = \"" << options.initial_state
-        << "\"\nstep_plan = [";
+        << INCHM_VERSION << "\"\nthreads = " << threads << "\nparticles = " << sim.particles.size() << "\nrestart = \""
+        << options.restart_file << "\"\ninitial_state = \"" << options.initial_state << "\"\nstep_plan = [";
     for (std::size_t k = 0; k < sim.plan.size(); ++k) eff << (k ? ", " : "") << '"' << sim.plan[k].name << '"';
     eff << "]\n";
     io::write_text_atomically(out.dir() / "effective_scene.toml", eff.str());
@@ -454,18 +454,20 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
                            .add("contact_heat", l.contact_heat)
                            .add("contact_impulse_residual", l.contact_impulse_residual))
         .add("materials", per_material)
-        .add("step_plan", [&] {
-          std::vector<std::string> names;
-          for (const auto& s : sim.plan) names.push_back(s.name);
-          return names;
-        }())
-        .add("stage_seconds", [&] {
-          // Wall seconds spent in each stage over this run (a profile); the rest of
-          // wall_seconds is history rows, monitors and output.
-          io::JsonObject t;
-          for (std::size_t k = 0; k < sim.plan.size(); ++k) t.add(sim.plan[k].name, stage_seconds[k]);
-          return t;
-        }())
+        .add("step_plan",
+             [&] {
+               std::vector<std::string> names;
+               for (const auto& s : sim.plan) names.push_back(s.name);
+               return names;
+             }())
+        .add("stage_seconds",
+             [&] {
+               // Wall seconds spent in each stage over this run (a profile); the rest of
+               // wall_seconds is history rows, monitors and output.
+               io::JsonObject t;
+               for (std::size_t k = 0; k < sim.plan.size(); ++k) t.add(sim.plan[k].name, stage_seconds[k]);
+               return t;
+             }())
         .add("metrics", [&] {
           io::JsonObject metrics;
           for (const auto& m : monitors) metrics.add(m->name(), m->metrics());
@@ -474,8 +476,10 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     io::write_text_atomically(out.dir() / "summary.json", j.str() + "\n");
   };
 
-  if (!options.quiet) std::cerr << "inchm: " << scene.file << ", " << sim.particles.size() << " particles, "
-                                << threads << " thread(s)\nstep plan:\n" << plan_text;
+  if (!options.quiet)
+    std::cerr << "inchm: " << scene.file << ", " << sim.particles.size() << " particles, " << threads
+              << " thread(s)\nstep plan:\n"
+              << plan_text;
   write_summary("running", "", 0.0, 0, Balance{});
 
   const double end_time = scene.run.real("end_time");
@@ -561,7 +565,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
         out.snapshot(snapshot_name(), base);
         ++next_output;
       }
-      if (!options.quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() * 1e6 >= progress_every) {
+      if (!options.quiet &&
+          std::chrono::duration<double>(Clock::now() - last_progress).count() * 1e6 >= progress_every) {
         last_progress = Clock::now();
         const double frac = sim.time / end_time;
         const double eta = frac > 0 ? elapsed() * (1 - frac) / frac : 0;

@@ -11,8 +11,8 @@
 namespace inchm {
 
 struct Ledger {
-  double boundary_work = 0;          ///< work done on the material by walls and pistons [g cm^2/us^2]
-  double boundary_impulse_x = 0;     ///< impulse of wall and piston reactions [g cm/us]
+  double boundary_work = 0;       ///< work done on the material by walls and pistons [g cm^2/us^2]
+  double boundary_impulse_x = 0;  ///< impulse of wall and piston reactions [g cm/us]
   double boundary_impulse_y = 0;
   double boundary_impulse_magnitude = 0;  ///< sum of |reaction impulse| over nodes and steps (round-off scale)
   double friction_work = 0;          ///< the part of boundary_work done by wall friction (< 0: kinetic energy lost)
@@ -21,16 +21,16 @@ struct Ledger {
   double transfer_mismatch = 0;      ///< FLIP grid-to-particle kinetic energy mismatch, returned to E
   double outflow_mass = 0;           ///< [g]
   double outflow_momentum_x = 0, outflow_momentum_y = 0;
-  double outflow_energy = 0;         ///< kinetic + internal energy carried out
-  long energy_floor_count = 0;       ///< times a particle's negative E was raised to 0 (counted, never hidden)
-  double energy_floor_added = 0;     ///< internal energy those floors added
-  double body_force_work = 0;        ///< work of the body force, dt sum_i f_body,i . v_i^{n+1/2}
+  double outflow_energy = 0;      ///< kinetic + internal energy carried out
+  long energy_floor_count = 0;    ///< times a particle's negative E was raised to 0 (counted, never hidden)
+  double energy_floor_added = 0;  ///< internal energy those floors added
+  double body_force_work = 0;     ///< work of the body force, dt sum_i f_body,i . v_i^{n+1/2}
   double body_force_impulse_x = 0, body_force_impulse_y = 0;  ///< dt sum_i f_body,i [g cm/us]
   /// Contact (M6): kinetic energy the contact corrections added to the grid (< 0: removed); with
   /// [contact] heat = "internal" the same amount is given back as internal energy (contact_heat)
   /// and it is not part of the balance; with heat = "ledger" it is (like boundary_work).
   double contact_work = 0;
-  double contact_heat = 0;           ///< internal energy given to particles by the contact
+  double contact_heat = 0;              ///< internal energy given to particles by the contact
   double contact_impulse_residual = 0;  ///< |sum of the contact's momentum changes| (round-off scale)
 };
 

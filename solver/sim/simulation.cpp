@@ -132,10 +132,11 @@ void seed_particles(Simulation& sim) {
             ps.w[p] = w;
           }
   }
-  if (ps.size() == 0) throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
+  if (ps.size() == 0)
+    throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
   for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
   if (ps.has_fields) ps.field = body_of;  // contact: each body its own velocity field
-  if (ps.has_labels) {  // the Lagrangian label is where the particle starts
+  if (ps.has_labels) {                    // the Lagrangian label is where the particle starts
     ps.label_x = ps.x;
     ps.label_y = ps.y;
   }
@@ -147,7 +148,9 @@ void seed_particles(Simulation& sim) {
     const auto& body = scene.bodies[body_of[p]];
     const auto& eos = *sim.materials[body.material_index].eos;
     switch (body.energy_given) {
-      case scene::BodySetting::EnergyGiven::None: ps.energy[p] = 0.0; break;
+      case scene::BodySetting::EnergyGiven::None:
+        ps.energy[p] = 0.0;
+        break;
       case scene::BodySetting::EnergyGiven::Pressure:
         try {
           ps.energy[p] = eos.energy_from_pressure(body.density, body.energy_value);
@@ -155,8 +158,12 @@ void seed_particles(Simulation& sim) {
           scene.body_blocks[body_of[p]].fail("pressure", e.what());
         }
         break;
-      case scene::BodySetting::EnergyGiven::Specific: ps.energy[p] = body.energy_value; break;
-      case scene::BodySetting::EnergyGiven::Total: ps.energy[p] = body.energy_value / body_mass[body_of[p]]; break;
+      case scene::BodySetting::EnergyGiven::Specific:
+        ps.energy[p] = body.energy_value;
+        break;
+      case scene::BodySetting::EnergyGiven::Total:
+        ps.energy[p] = body.energy_value / body_mass[body_of[p]];
+        break;
     }
   }
   sim.index_materials();

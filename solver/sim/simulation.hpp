@@ -16,35 +16,35 @@
 #include "shape/shape_functions.hpp"
 #include "sim/ledger.hpp"
 #include "sim/step_plan.hpp"
-#include "strength/strength.hpp"
 #include "sources/body_force.hpp"
+#include "strength/strength.hpp"
 
 namespace inchm {
 
 struct Material {
   std::string name;
   std::unique_ptr<Eos> eos;
-  std::vector<std::int32_t> particles;  ///< indices of this material's particles (for batched calls)
+  std::vector<std::int32_t> particles;      ///< indices of this material's particles (for batched calls)
   std::unique_ptr<StrengthModel> strength;  ///< [materials.strength]; null: no strength (a fluid)
 };
 
 /// Scheme settings resolved from the scene.
 struct SchemeSettings {
   ShapeKind shape = ShapeKind::Gimp;
-  double flip = 1.0;                 ///< 1 = FLIP, 0 = PIC
-  double flip_in_shocks = 1.0;       ///< blend where the viscosity dominates
-  double shock_share = 0.1;          ///< q / (P + q) at which the shock blend is fully on
+  double flip = 1.0;            ///< 1 = FLIP, 0 = PIC
+  double flip_in_shocks = 1.0;  ///< blend where the viscosity dominates
+  double shock_share = 0.1;     ///< q / (P + q) at which the shock blend is fully on
   bool smoothing_to_internal = true;
   bool time_centred_pressure = true;
   bool reprojected_half_step = false;  ///< v^{n+1/2} = v^n + P I dv / 2 (else the grid midpoint v^n + dv / 2)
-  double max_half_width = 1.0;       ///< cap on particle half-width [cm] (set from cells)
+  double max_half_width = 1.0;         ///< cap on particle half-width [cm] (set from cells)
   double c_linear = 0.2, c_quadratic = 2.0;
   double cfl = 0.4, max_dt = 1e30;
-  double max_volume_change = 0.2;    ///< dt |div v| bound
-  bool contact = false;              ///< [contact]: one velocity field per body
-  double contact_friction = 0;       ///< Coulomb coefficient between bodies
-  bool contact_gap_check = true;        ///< contact only where particle domains touch (else: shared nodes)
-  double contact_gap_tolerance = 0.01;  ///< gap [cells] below which domains count as touching
+  double max_volume_change = 0.2;        ///< dt |div v| bound
+  bool contact = false;                  ///< [contact]: one velocity field per body
+  double contact_friction = 0;           ///< Coulomb coefficient between bodies
+  bool contact_gap_check = true;         ///< contact only where particle domains touch (else: shared nodes)
+  double contact_gap_tolerance = 0.01;   ///< gap [cells] below which domains count as touching
   bool contact_heat_to_internal = true;  ///< contact's kinetic-energy loss -> particles' E (else ledger)
 };
 
@@ -66,10 +66,10 @@ class Simulation {
 
   double time = 0;
   long step = 0;
-  double dt = 0;               ///< the step being taken (set by the driver before the plan runs)
-  double dt_stable = 0;        ///< the stability limit found by choose_time_step
+  double dt = 0;                          ///< the step being taken (set by the driver before the plan runs)
+  double dt_stable = 0;                   ///< the stability limit found by choose_time_step
   std::array<double, 4> piston_offset{};  ///< how far each piston face has moved in [cm]
-  long contact_nodes = 0;      ///< nodes where bodies were in contact in the last step (diagnostic)
+  long contact_nodes = 0;                 ///< nodes where bodies were in contact in the last step (diagnostic)
 
   /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c), then
   /// each strength model (Y, G at that state; solids only).

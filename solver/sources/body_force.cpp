@@ -35,7 +35,8 @@ class ManufacturedWaveForce final : public BodyForce {
   ManufacturedWaveForce(const ManufacturedWaveParameters& p, GeometryKind g) : wave_(p, g) {}
   std::string name() const override { return "manufactured_wave"; }
   bool needs_labels() const override { return true; }
-  void acceleration(const ParticleStore& ps, double t, std::vector<double>& gx, std::vector<double>& gy) const override {
+  void acceleration(const ParticleStore& ps, double t, std::vector<double>& gx,
+                    std::vector<double>& gy) const override {
     const std::size_t n = ps.size();
     if (terms_.size() != n) {
       terms_.resize(n);
@@ -88,7 +89,8 @@ void check_manufactured_scene(const scene::Scene& s, const ManufacturedWaveParam
       b.fail("type", name + " must start at rest: the manufactured wave starts from rest");
   }
   const double half_wave = M_PI / p.wavenumber;
-  const std::pair<const char*, double> edges[] = {{"x_min", s.x_min}, {"x_max", s.x_max}, {"y_min", s.y_min}, {"y_max", s.y_max}};
+  const std::pair<const char*, double> edges[] = {
+      {"x_min", s.x_min}, {"x_max", s.x_max}, {"y_min", s.y_min}, {"y_max", s.y_max}};
   for (std::size_t e = 0; e < 4; ++e) {
     const double m = edges[e].second / half_wave;
     if (std::abs(m - std::round(m)) > 1e-9 * std::max(1.0, std::abs(m)))

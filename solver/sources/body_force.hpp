@@ -46,8 +46,8 @@ class BodyForce {
 
 /// What a simulation keeps for its body force.
 struct BodyForceState {
-  std::unique_ptr<BodyForce> model;  ///< null: the scene has no body force
-  std::vector<double> gx, gy;        ///< particle accelerations at t^{n+1/2} [cm/us^2]
+  std::unique_ptr<BodyForce> model;    ///< null: the scene has no body force
+  std::vector<double> gx, gy;          ///< particle accelerations at t^{n+1/2} [cm/us^2]
   std::vector<double> node_x, node_y;  ///< f_body,i = sum_p S_ip m_p g_p [g cm/us^2]
   explicit operator bool() const { return static_cast<bool>(model); }
 };

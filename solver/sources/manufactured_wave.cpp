@@ -22,7 +22,8 @@ void sinc_and_derivative(double b, double& sigma, double& dsigma) {
 }  // namespace
 
 ManufacturedWave::ManufacturedWave(const ManufacturedWaveParameters& p, GeometryKind geometry)
-    : p_(p), axisymmetric_(geometry == GeometryKind::Axisymmetric),
+    : p_(p),
+      axisymmetric_(geometry == GeometryKind::Axisymmetric),
       entropy_(p.pressure / std::pow(p.density, p.gamma)) {}
 
 ManufacturedState ManufacturedWave::state(double X, double Y, double t) const {

@@ -37,22 +37,22 @@ namespace inchm {
 
 /// Parameters of the manufactured wave, in internal units.
 struct ManufacturedWaveParameters {
-  double amplitude = 1e-4;            ///< A [cm]
+  double amplitude = 1e-4;                       ///< A [cm]
   double angular_frequency = 6.283185307179586;  ///< omega [1/us]
   double wavenumber = 3.141592653589793;         ///< k [1/cm]
   double gamma = 1.4;
-  double density = 1.0;               ///< rho0 [g/cm^3]
-  double pressure = 1.0;              ///< p0 [100 GPa]
+  double density = 1.0;   ///< rho0 [g/cm^3]
+  double pressure = 1.0;  ///< p0 [100 GPa]
 };
 
 /// The exact state of the particle with label (X, Y) at time t.
 struct ManufacturedState {
-  double x = 0, y = 0;          ///< position [cm]
-  double u = 0, w = 0;          ///< velocity [cm/us]
-  double density = 0;           ///< [g/cm^3]
-  double pressure = 0;          ///< [100 GPa]
-  double energy = 0;            ///< specific internal energy [cm^2/us^2]
-  double jacobian = 1;          ///< J = rho0 / rho
+  double x = 0, y = 0;  ///< position [cm]
+  double u = 0, w = 0;  ///< velocity [cm/us]
+  double density = 0;   ///< [g/cm^3]
+  double pressure = 0;  ///< [100 GPa]
+  double energy = 0;    ///< specific internal energy [cm^2/us^2]
+  double jacobian = 1;  ///< J = rho0 / rho
 };
 
 /// What the source needs of a label: it does not change in time, so a run computes it once

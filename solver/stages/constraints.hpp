@@ -14,15 +14,13 @@ namespace inchm {
 /// booked in the ledger.
 struct Constraint {
   bool active = false;
-  int axis = 0;             ///< 0: x-normal, 1: y-normal
-  bool low = true;          ///< side at the low end of its axis
-  double face = 0;          ///< constrained nodes: coordinate <= face (low) or >= face (high) [cm]
+  int axis = 0;     ///< 0: x-normal, 1: y-normal
+  bool low = true;  ///< side at the low end of its axis
+  double face = 0;  ///< constrained nodes: coordinate <= face (low) or >= face (high) [cm]
   double normal_velocity = 0;
-  double friction = 0;      ///< Coulomb coefficient of a wall side (0 = free slip)
+  double friction = 0;  ///< Coulomb coefficient of a wall side (0 = free slip)
   /// Whether a node at `pos` lies on or behind the face (and so takes the prescribed velocity).
-  bool holds(const double pos[2]) const {
-    return active && (low ? pos[axis] <= face : pos[axis] >= face);
-  }
+  bool holds(const double pos[2]) const { return active && (low ? pos[axis] <= face : pos[axis] >= face); }
 };
 
 /// The components advance_nodes held at layer node i this step (bit 0: x, bit 1: y), from any
@@ -58,6 +56,5 @@ inline std::array<Constraint, 4> constraints(const Simulation& sim) {
   }
   return c;
 }
-
 
 }  // namespace inchm

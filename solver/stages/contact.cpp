@@ -50,7 +50,8 @@ namespace {
 inline double node_excess(const Grid& g, std::size_t k, double dt) {
   const double m = g.mass[k];
   const double vx = g.velocity_x[k], vy = g.velocity_y[k], dx = g.delta_x[k], dy = g.delta_y[k];
-  return m * (vx * dx + vy * dy + 0.5 * (dx * dx + dy * dy)) - dt * (g.force_x[k] * g.half_x[k] + g.force_y[k] * g.half_y[k]);
+  return m * (vx * dx + vy * dy + 0.5 * (dx * dx + dy * dy)) -
+         dt * (g.force_x[k] * g.half_x[k] + g.force_y[k] * g.half_y[k]);
 }
 
 }  // namespace

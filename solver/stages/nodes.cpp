@@ -16,13 +16,13 @@ void node_forces(Simulation& sim) {
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double vs = ps.volume[p] * ps.stress_half[p];
                         const double hoop = sim.geometry.hoop(ps.y[p]);
-                        for_each_node_hoop<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
-                          out[0][i] += vs * dx;
-                          out[1][i] += vs * (dy + hoop * sa);
-                        });
+                        for_each_node_hoop<Walk::Padded>(g, sim.shape, p,
+                                                         [&](std::size_t i, double, double dx, double dy, double sa) {
+                                                           out[0][i] += vs * dx;
+                                                           out[1][i] += vs * (dy + hoop * sa);
+                                                         });
                       });
 }
-
 
 void constrained_velocity_at_n(Simulation& sim, std::vector<double>& vx, std::vector<double>& vy) {
   Grid& g = sim.grid;
@@ -88,7 +88,7 @@ void advance_nodes(Simulation& sim) {
         if (!(jn > 0.0)) continue;
         const double slip = v[t] + dv[t];  // tangential velocity at n+1 without friction
         const double limit = c.friction * jn;
-        if (std::abs(m * slip) <= limit) dv[t] = -v[t];  // stick: at rest on the wall at n+1
+        if (std::abs(m * slip) <= limit) dv[t] = -v[t];   // stick: at rest on the wall at n+1
         else dv[t] += (slip > 0.0 ? -limit : limit) / m;  // slide: the full mu J_n against the slip
         half[t] = v[t] + 0.5 * dv[t];
         acc[4] += (m * dv[t] - dt * f[t]) * half[t];

@@ -6,8 +6,8 @@
 
 #include <omp.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <vector>

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <tuple>
 #include <type_traits>
-#include <sstream>
 
 #include "core/errors.hpp"
 #include "core/lanes.hpp"
@@ -64,10 +64,8 @@ void update_particles(Simulation& sim) {
     std::array<Sums, N> sum;
     for (std::size_t k = 0; k < N; ++k) sum[k] = gather(p[k], with_pic);
     auto lanes = [&](double Sums::*field) {
-      if constexpr (N == 1)
-        return sum[0].*field;
-      else
-        return Pair{sum[0].*field, sum[1].*field};
+      if constexpr (N == 1) return sum[0].*field;
+      else return Pair{sum[0].*field, sum[1].*field};
     };
     const T vhx = lanes(&Sums::vhx), vhy = lanes(&Sums::vhy), lxx = lanes(&Sums::lxx), lyy = lanes(&Sums::lyy);
     const T dvx = lanes(&Sums::dvx), dvy = lanes(&Sums::dvy), dv2 = lanes(&Sums::dv2);
@@ -115,7 +113,8 @@ void update_particles(Simulation& sim) {
     if (gimp) {
       // Domain: stretch with the diagonal velocity gradient, then rescale so that its area
       // matches the particle volume exactly.
-      const T hx = load<N>(ps.half_x.data(), p) * (1.0 + dt * lxx), hy = load<N>(ps.half_y.data(), p) * (1.0 + dt * lyy);
+      const T hx = load<N>(ps.half_x.data(), p) * (1.0 + dt * lxx),
+              hy = load<N>(ps.half_y.data(), p) * (1.0 + dt * lyy);
       const T area = volume / sim.geometry.volume_weight(y_new);
       const T scale = lane_sqrt(area / (4.0 * hx * hy));
       const T sx = hx * scale, sy = hy * scale;
@@ -157,9 +156,8 @@ void update_particles(Simulation& sim) {
         continue;
       std::ostringstream os;
       os << "particle " << ps.id[p] << " (material " << sim.materials[ps.material[p]].name << ") at (" << ps.x[p]
-         << ", " << ps.y[p] << ") cm went bad at step " << sim.step + 1 << ": volume " << ps.volume[p]
-         << ", density " << ps.density[p] << ", energy " << ps.energy[p] << ", velocity (" << ps.u[p] << ", "
-         << ps.w[p] << ")";
+         << ", " << ps.y[p] << ") cm went bad at step " << sim.step + 1 << ": volume " << ps.volume[p] << ", density "
+         << ps.density[p] << ", energy " << ps.energy[p] << ", velocity (" << ps.u[p] << ", " << ps.w[p] << ")";
       throw NumericalFailure(os.str());
     }
   }
@@ -171,10 +169,9 @@ void remove_outflow(Simulation& sim) {
   auto& ps = sim.particles;
   const Grid& g = sim.grid;
   const std::size_t n = ps.size();
-  const bool open[4] = {sim.boundaries[0].kind == scene::BoundaryKind::Outflow,
-                        sim.boundaries[1].kind == scene::BoundaryKind::Outflow,
-                        sim.boundaries[2].kind == scene::BoundaryKind::Outflow,
-                        sim.boundaries[3].kind == scene::BoundaryKind::Outflow};
+  const bool open[4] = {
+      sim.boundaries[0].kind == scene::BoundaryKind::Outflow, sim.boundaries[1].kind == scene::BoundaryKind::Outflow,
+      sim.boundaries[2].kind == scene::BoundaryKind::Outflow, sim.boundaries[3].kind == scene::BoundaryKind::Outflow};
   std::vector<std::uint8_t> keep(n, 1);
   bool any = false;
   for (std::size_t p = 0; p < n; ++p) {

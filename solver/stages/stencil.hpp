@@ -55,10 +55,8 @@ inline void visit_padded(const Grid& grid, const ShapeWeights& c, G&& g) {
 /// g(node, a, b) over particle p's stencil, walked the W way.
 template <Walk W, class G>
 inline void walk(const Grid& grid, const ShapeWeights& c, G&& g) {
-  if constexpr (W == Walk::Exact)
-    visit_stencil(grid, c, g);
-  else
-    visit_padded(grid, c, g);
+  if constexpr (W == Walk::Exact) visit_stencil(grid, c, g);
+  else visit_padded(grid, c, g);
 }
 
 }  // namespace detail
@@ -67,9 +65,8 @@ inline void walk(const Grid& grid, const ShapeWeights& c, G&& g) {
 template <Walk W = Walk::Exact, class F>
 inline void for_each_node(const Grid& grid, const ShapeCache& sc, std::size_t p, F&& f) {
   const ShapeWeights c = weights_of(sc, p);
-  detail::walk<W>(grid, c, [&](std::size_t i, int a, int b) {
-    f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]);
-  });
+  detail::walk<W>(
+      grid, c, [&](std::size_t i, int a, int b) { f(i, c.wx[a] * c.wy[b], c.dwx[a] * c.wy[b], c.wx[a] * c.dwy[b]); });
 }
 
 /// f(node, S_ip, dS/dx, dS/dy, A_ip): A_ip the area-averaged weight, for hoop terms (= S_ip when planar).

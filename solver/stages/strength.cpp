@@ -49,7 +49,7 @@ void for_particle_pairs(const std::vector<std::int32_t>& idx, Body&& body) {
 /// gradient_at for N particles, one per lane.
 template <std::size_t N>
 VelocityGradientOf<Lanes<N>> gradients_at(const Simulation& sim, const std::array<std::size_t, N>& p,
-                                           const std::vector<double>& vx, const std::vector<double>& vy) {
+                                          const std::vector<double>& vx, const std::vector<double>& vy) {
   if constexpr (N == 1) {
     return gradient_at(sim, p[0], vx, vy);
   } else {
@@ -128,11 +128,11 @@ void node_forces_with_deviator(Simulation& sim) {
                         const double sxx = v * ps.dev_half_xx[p], syy = v * ps.dev_half_yy[p];
                         const double sxy = v * ps.dev_half_xy[p], stt = -(sxx + syy);
                         const double hoop = sim.geometry.hoop(ps.y[p]);
-                        for_each_node_hoop<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy,
-                                                                double sa) {
-                          out[0][i] += vs * dx - (sxx * dx + sxy * dy);
-                          out[1][i] += vs * (dy + hoop * sa) - (sxy * dx + syy * dy + stt * hoop * sa);
-                        });
+                        for_each_node_hoop<Walk::Padded>(
+                            g, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
+                              out[0][i] += vs * dx - (sxx * dx + sxy * dy);
+                              out[1][i] += vs * (dy + hoop * sa) - (sxy * dx + syy * dy + stt * hoop * sa);
+                            });
                       });
 }
 

@@ -61,7 +61,8 @@ void predict_half_step(Simulation& sim) {
   // Solids: S at n+1/2 and its half-step work in E* (stages/strength.cpp).
   if (ps.has_strength) predict_deviator(sim);
   for (const auto& m : sim.materials)
-    m.eos->evaluate({&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_work.data()});
+    m.eos->evaluate(
+        {&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_work.data()});
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) ps.stress_half[p] += ps.visc_q[p];
 }

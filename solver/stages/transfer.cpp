@@ -114,7 +114,8 @@ void locate_particles(Simulation& sim) {
     sc.first_j[p] = fields ? first + ps.field[p] * rows : first;
     sc.count_j[p] = static_cast<std::uint8_t>(count);
     for (int k = 0; k < kMaxNodes1d; ++k) sc.wy[o + k] = w[k], sc.dwy[o + k] = dw[k];
-    if (bad_x || bad_y || !std::isfinite(ps.x[p]) || !std::isfinite(ps.y[p])) outside = std::max(outside, static_cast<long>(p));
+    if (bad_x || bad_y || !std::isfinite(ps.x[p]) || !std::isfinite(ps.y[p]))
+      outside = std::max(outside, static_cast<long>(p));
   }
   if (outside >= 0) {
     const auto p = static_cast<std::size_t>(outside);
@@ -130,19 +131,19 @@ void project_to_grid(Simulation& sim) {
   Grid& g = sim.grid;
   if (ps.has_fields) {
     // Contact: each body's mass gradient sum_p m_p grad S_ip as well, for the interface normal.
-    scatter_to_nodes<5>(ps.size(), g.node_count(),
-                        {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(),
-                         g.mass_gradient_y.data()},
-                        sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
-                          const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
-                          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
-                            out[0][i] += s * m;
-                            out[1][i] += s * mu;
-                            out[2][i] += s * mw;
-                            out[3][i] += m * dx;
-                            out[4][i] += m * dy;
-                          });
-                        });
+    scatter_to_nodes<5>(
+        ps.size(), g.node_count(),
+        {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(), g.mass_gradient_y.data()},
+        sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
+          const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
+          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+            out[0][i] += s * m;
+            out[1][i] += s * mu;
+            out[2][i] += s * mw;
+            out[3][i] += m * dx;
+            out[4][i] += m * dy;
+          });
+        });
   } else {
     scatter_to_nodes<3>(ps.size(), g.node_count(), {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()},
                         sim.scatter_buffer, [&](std::size_t p, std::array<double*, 3>& out) {

@@ -10,12 +10,24 @@ scene::BlockSpec model_spec(const std::string& type, const std::string& doc, std
   std::vector<scene::KeySpec> keys{
       {"type", KeyKind::Choice, "", units::dimensionless(), "strength model name", {type}},
       {"shear_modulus", KeyKind::Quantity, "0", units::pressure(), "G0; 0 = derive it from poisson_ratio", {}},
-      {"poisson_ratio", KeyKind::Quantity, "0", units::dimensionless(),
-       "nu in (0, 0.5): G0 = 3 K (1 - 2 nu) / (2 (1 + nu)) with K = rho0 c0^2 of the EOS; 0 = give shear_modulus", {}},
-      {"lambda1", KeyKind::Quantity, "0", units::viscosity(),
-       "M14 bulk viscosity: pressure -(lambda1/3) div v added to the viscous pressure", {}},
-      {"lambda2", KeyKind::Quantity, "0", units::viscosity(),
-       "M14 shear viscosity: lambda2 dev D added to the deviator used in force and work", {}}};
+      {"poisson_ratio",
+       KeyKind::Quantity,
+       "0",
+       units::dimensionless(),
+       "nu in (0, 0.5): G0 = 3 K (1 - 2 nu) / (2 (1 + nu)) with K = rho0 c0^2 of the EOS; 0 = give shear_modulus",
+       {}},
+      {"lambda1",
+       KeyKind::Quantity,
+       "0",
+       units::viscosity(),
+       "M14 bulk viscosity: pressure -(lambda1/3) div v added to the viscous pressure",
+       {}},
+      {"lambda2",
+       KeyKind::Quantity,
+       "0",
+       units::viscosity(),
+       "M14 shear viscosity: lambda2 dev D added to the deviator used in force and work",
+       {}}};
   for (auto& k : own) keys.push_back(std::move(k));
   return {"materials.strength (type = \"" + type + "\")", doc, std::move(keys)};
 }
@@ -46,11 +58,20 @@ ElasticViscous read_common(const scene::Block& block, const Eos& eos) {
 
 std::vector<scene::KeySpec> thermal_keys() {
   using scene::KeyKind;
-  return {{"room_temperature", KeyKind::Quantity, "300", units::temperature(),
-           "T_room [K]: the temperature at E = 0; T = T_room + E / c_v", {}},
-          {"specific_heat", KeyKind::Quantity, "", units::specific_heat(),
-           "c_v in T = T_room + E / c_v (e.g. \"477 J/kg/K\")", {}},
-          {"melt_temperature", KeyKind::Quantity, "", units::temperature(), "T_melt [K]: no strength at or above it", {}}};
+  return {
+      {"room_temperature",
+       KeyKind::Quantity,
+       "300",
+       units::temperature(),
+       "T_room [K]: the temperature at E = 0; T = T_room + E / c_v",
+       {}},
+      {"specific_heat",
+       KeyKind::Quantity,
+       "",
+       units::specific_heat(),
+       "c_v in T = T_room + E / c_v (e.g. \"477 J/kg/K\")",
+       {}},
+      {"melt_temperature", KeyKind::Quantity, "", units::temperature(), "T_melt [K]: no strength at or above it", {}}};
 }
 
 Thermal read_thermal(const scene::Block& block) {

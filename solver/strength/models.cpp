@@ -55,11 +55,10 @@ const scene::BlockSpec& JohnsonCook::spec() {
         quantity("reference_strain_rate", "\"1 1/s\"", units::rate(), "epsdot_0"),
         quantity("thermal_softening_exponent", "1", units::dimensionless(), "m in (1 - T*^m)")};
     for (auto& k : strength_keys::thermal_keys()) own.push_back(std::move(k));
-    return strength_keys::model_spec(
-        "johnson_cook",
-        "Johnson-Cook: Y = (A + B eps_p^n)(1 + C ln max(epsdot_p/epsdot_0, 1))(1 - T*^m), "
-        "T* = (T - T_room)/(T_melt - T_room) in [0, 1], T = T_room + E / c_v; G = G0.",
-        std::move(own));
+    return strength_keys::model_spec("johnson_cook",
+                                     "Johnson-Cook: Y = (A + B eps_p^n)(1 + C ln max(epsdot_p/epsdot_0, 1))(1 - T*^m), "
+                                     "T* = (T - T_room)/(T_melt - T_room) in [0, 1], T = T_room + E / c_v; G = G0.",
+                                     std::move(own));
   }();
   return s;
 }
@@ -115,7 +114,8 @@ const scene::BlockSpec& SteinbergGuinan::spec() {
         quantity("hardening_exponent", "1", units::dimensionless(), "n"),
         quantity("initial_plastic_strain", "0", units::dimensionless(), "eps_i"),
         quantity("pressure_coefficient", "0", kPerPressure, "A_G = G'_P / G0 (e.g. \"2.83 1/Mbar\")"),
-        quantity("temperature_coefficient", "0", kPerKelvin, "B_G = G'_T / G0 (negative: softening; e.g. -3.8e-4 [1/K])")};
+        quantity("temperature_coefficient", "0", kPerKelvin,
+                 "B_G = G'_T / G0 (negative: softening; e.g. -3.8e-4 [1/K])")};
     for (auto& k : strength_keys::thermal_keys()) own.push_back(std::move(k));
     return strength_keys::model_spec(
         "steinberg_guinan",
@@ -155,8 +155,8 @@ void SteinbergGuinan::state(double rho, double energy, double pressure, double e
     g = y = 0.0;
     return;
   }
-  const double ratio = std::max(0.0, 1.0 + p_.a_g * pressure * std::cbrt(p_.rho0 / rho) +
-                                         p_.b_g * (temperature - p_.thermal.room));
+  const double ratio =
+      std::max(0.0, 1.0 + p_.a_g * pressure * std::cbrt(p_.rho0 / rho) + p_.b_g * (temperature - p_.thermal.room));
   g = shear_modulus0() * ratio;
   const double hardened = p_.y0 * std::pow(1.0 + p_.beta * (std::max(eps, 0.0) + p_.eps_i), p_.n);
   y = std::min(hardened, p_.y_max) * ratio;

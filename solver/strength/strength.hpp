@@ -39,13 +39,13 @@ namespace inchm {
 /// Inputs and outputs of one batched strength call, as named arrays indexed by particle.
 struct StrengthBatch {
   const std::vector<std::int32_t>* particles = nullptr;  ///< which particles to evaluate
-  const double* density = nullptr;              ///< rho [g/cm^3]
-  const double* energy = nullptr;               ///< specific internal energy E [cm^2/us^2]
-  const double* pressure = nullptr;             ///< P [100 GPa]
-  const double* plastic_strain = nullptr;       ///< equivalent plastic strain [1]
-  const double* plastic_strain_rate = nullptr;  ///< its rate [1/us]
-  double* yield_stress = nullptr;               ///< Y [100 GPa] (out)
-  double* shear_modulus = nullptr;              ///< G [100 GPa] (out)
+  const double* density = nullptr;                       ///< rho [g/cm^3]
+  const double* energy = nullptr;                        ///< specific internal energy E [cm^2/us^2]
+  const double* pressure = nullptr;                      ///< P [100 GPa]
+  const double* plastic_strain = nullptr;                ///< equivalent plastic strain [1]
+  const double* plastic_strain_rate = nullptr;           ///< its rate [1/us]
+  double* yield_stress = nullptr;                        ///< Y [100 GPa] (out)
+  double* shear_modulus = nullptr;                       ///< G [100 GPa] (out)
 };
 
 /// The keys every strength model shares, resolved.
@@ -92,9 +92,9 @@ ElasticViscous read_common(const scene::Block& block, const Eos& eos);
 /// melt_temperature.
 std::vector<scene::KeySpec> thermal_keys();
 struct Thermal {
-  double room = 300;       ///< T_room [K]
-  double inv_cv = 0;       ///< 1 / c_v [K us^2 / cm^2]
-  double melt = 0;         ///< T_melt [K]
+  double room = 300;  ///< T_room [K]
+  double inv_cv = 0;  ///< 1 / c_v [K us^2 / cm^2]
+  double melt = 0;    ///< T_melt [K]
   double temperature(double e) const { return room + e * inv_cv; }
 };
 Thermal read_thermal(const scene::Block& block);

@@ -62,21 +62,21 @@ TEST(UnitsParse, HandCheckedConversions) {
     u::Dimension dimension;
   };
   const Case cases[] = {
-      {"1 GPa", 0.01, u::pressure()},                  // 1e9 Pa * 1e-11
+      {"1 GPa", 0.01, u::pressure()},  // 1e9 Pa * 1e-11
       {"0.7 GPa", 0.007, u::pressure()},
       {"-0.5 MPa", -5e-6, u::pressure()},
       {"1 Mbar", 1.0, u::pressure()},
       {"1 kbar", 1e-3, u::pressure()},
       {"1 bar", 1e-6, u::pressure()},
       {"1 Pa", 1e-11, u::pressure()},
-      {"2.1 km/s", 0.21, u::velocity()},               // 2100 m/s = 2.1e5 cm / 1e6 us
+      {"2.1 km/s", 0.21, u::velocity()},  // 2100 m/s = 2.1e5 cm / 1e6 us
       {"1 m/s", 1e-4, u::velocity()},
       {"1 mm/us", 0.1, u::velocity()},
       {"7.85 g/cm^3", 7.85, u::density()},
       {"7.85 g/cm3", 7.85, u::density()},
       {"7.85 g/cc", 7.85, u::density()},
-      {"1 kg/m^3", 1e-3, u::density()},                // 1e3 g / 1e6 cm^3
-      {"1 J/kg", 1e-8, u::specific_energy()},          // 1e4 cm^2 / 1e12 us^2
+      {"1 kg/m^3", 1e-3, u::density()},        // 1e3 g / 1e6 cm^3
+      {"1 J/kg", 1e-8, u::specific_energy()},  // 1e4 cm^2 / 1e12 us^2
       {"1 MJ/kg", 0.01, u::specific_energy()},
       {"1.2e5 J/kg", 1.2e-3, u::specific_energy()},
       {"1 m^2/s^2", 1e-8, u::specific_energy()},
@@ -94,7 +94,7 @@ TEST(UnitsParse, HandCheckedConversions) {
       {"1 um", 1e-4, u::length()},
       {"1 kg", 1e3, u::mass()},
       {"1 mg", 1e-3, u::mass()},
-      {"1 N", 1e-7, u::Dimension{1, 1, -2, 0}},        // 1e3 g * 1e2 cm / 1e12 us^2
+      {"1 N", 1e-7, u::Dimension{1, 1, -2, 0}},  // 1e3 g * 1e2 cm / 1e12 us^2
       {"1/s", 1e-6, u::rate()},
       {"1e6 1/s", 1.0, u::rate()},
       {"2 s^-1", 2e-6, u::rate()},
@@ -102,7 +102,7 @@ TEST(UnitsParse, HandCheckedConversions) {
       {"1 Hz", 1e-6, u::rate()},
       {"9.81 m/s^2", 9.81e-10, u::acceleration()},
       {"450 J/kg/K", 4.5e-6, u::specific_heat()},
-      {"1e-3 Pa*s", 1e-8, u::viscosity()},             // 1e-3 Pa*s = 1e-2 poise = 1e-8 internal
+      {"1e-3 Pa*s", 1e-8, u::viscosity()},  // 1e-3 Pa*s = 1e-2 poise = 1e-8 internal
       {"1 Pa s", 1e-5, u::viscosity()},
       {"1 kg*m^-3", 1e-3, u::density()},
       {"1 kg m^-3", 1e-3, u::density()},
@@ -115,18 +115,18 @@ TEST(UnitsParse, HandCheckedConversions) {
 }
 
 TEST(UnitsParse, MicroSignsAndSuperscripts) {
-  EXPECT_DOUBLE_EQ(u::parse_quantity("5 \xC2\xB5s").value, 5.0);      // micro sign
-  EXPECT_DOUBLE_EQ(u::parse_quantity("5 \xCE\xBCs").value, 5.0);      // Greek mu
+  EXPECT_DOUBLE_EQ(u::parse_quantity("5 \xC2\xB5s").value, 5.0);  // micro sign
+  EXPECT_DOUBLE_EQ(u::parse_quantity("5 \xCE\xBCs").value, 5.0);  // Greek mu
   EXPECT_DOUBLE_EQ(u::parse_quantity("20 \xC2\xB5m").value, 2e-3);
-  const u::Quantity q = u::parse_quantity("7.85 g/cm\xC2\xB3");        // cm³
+  const u::Quantity q = u::parse_quantity("7.85 g/cm\xC2\xB3");  // cm³
   EXPECT_DOUBLE_EQ(q.value, 7.85);
   EXPECT_EQ(q.dimension, u::density());
   EXPECT_EQ(u::parse_quantity("3 s\xE2\x81\xBB\xC2\xB9").dimension, u::rate());  // s⁻¹
 }
 
 TEST(UnitsParse, WhitespaceVariants) {
-  for (const char* text : {"2.1 km/s", "2.1km/s", "  2.1 km/s  ", "2.1\tkm/s", "2.1 km / s",
-                           "2.1 km/ s", "2.1 km*s^-1", "2.1 km * s^-1", "2.1 km s^-1"}) {
+  for (const char* text : {"2.1 km/s", "2.1km/s", "  2.1 km/s  ", "2.1\tkm/s", "2.1 km / s", "2.1 km/ s", "2.1 km*s^-1",
+                           "2.1 km * s^-1", "2.1 km s^-1"}) {
     const u::Quantity q = u::parse_quantity(text);
     EXPECT_DOUBLE_EQ(q.value, 0.21) << text;
     EXPECT_EQ(q.dimension, u::velocity()) << text;
@@ -134,39 +134,32 @@ TEST(UnitsParse, WhitespaceVariants) {
 }
 
 TEST(UnitsParse, CaseSensitiveSymbols) {
-  EXPECT_DOUBLE_EQ(u::parse_quantity("1 Ms").value, 1e12);  // megasecond
-  EXPECT_DOUBLE_EQ(u::parse_quantity("1 ms").value, 1e3);   // millisecond
+  EXPECT_DOUBLE_EQ(u::parse_quantity("1 Ms").value, 1e12);          // megasecond
+  EXPECT_DOUBLE_EQ(u::parse_quantity("1 ms").value, 1e3);           // millisecond
   EXPECT_THROW(u::parse_quantity("1 gpa"), std::invalid_argument);  // not giga-pascal
 }
 
 TEST(UnitsParse, UnknownSymbolsAreNamed) {
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("3 xyz"); })
-                .find("unknown unit symbol 'xyz'"),
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("3 xyz"); }).find("unknown unit symbol 'xyz'"),
             std::string::npos);
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("1 gpa"); })
-                .find("unknown unit symbol 'gpa'"),
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("1 gpa"); }).find("unknown unit symbol 'gpa'"),
             std::string::npos);
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("2 km/hr"); })
-                .find("unknown unit symbol 'hr'"),
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("2 km/hr"); }).find("unknown unit symbol 'hr'"),
             std::string::npos);
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("2 kcc"); }).find("'kcc'"),
-            std::string::npos);
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("20 C"); }).find("'C'"),
-            std::string::npos);
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("2 kcc"); }).find("'kcc'"), std::string::npos);
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("20 C"); }).find("'C'"), std::string::npos);
 }
 
 TEST(UnitsParse, MalformedInputIsRejected) {
-  for (const char* text : {"", "   ", "abc", "GPa", "1.2.3", "1,5", "--1", "+-1", "1e", "1e+",
-                           "1e-GPa", ".", "-", "e5", "inf", "nan", "1 GPa/", "1 cm^", "1 cm^x",
-                           "1 km//s", "1 km/*s", "1 cm^99", "1e400", "1 (GPa)", "1 GPa 2",
-                           "1 Pa.s", "1 *s"}) {
+  for (const char* text :
+       {"",       "   ",     "abc",     "GPa",     "1.2.3", "1,5",     "--1",     "+-1",    "1e",
+        "1e+",    "1e-GPa",  ".",       "-",       "e5",    "inf",     "nan",     "1 GPa/", "1 cm^",
+        "1 cm^x", "1 km//s", "1 km/*s", "1 cm^99", "1e400", "1 (GPa)", "1 GPa 2", "1 Pa.s", "1 *s"}) {
     EXPECT_THROW(u::parse_quantity(text), std::invalid_argument) << "'" << text << "'";
   }
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("1.2.3 GPa"); })
-                .find("malformed number"),
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("1.2.3 GPa"); }).find("malformed number"),
             std::string::npos);
-  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("abc"); }).find("malformed number"),
-            std::string::npos);
+  EXPECT_NE(invalid_argument_message([] { u::parse_quantity("abc"); }).find("malformed number"), std::string::npos);
 }
 
 TEST(UnitsParseAs, BareNumberIsInternalUnits) {
@@ -184,8 +177,7 @@ TEST(UnitsParseAs, MatchingUnitIsConverted) {
 }
 
 TEST(UnitsParseAs, DimensionMismatchSaysWhatWasExpected) {
-  const std::string message =
-      invalid_argument_message([] { u::parse_as("2.1 km/s", u::pressure()); });
+  const std::string message = invalid_argument_message([] { u::parse_as("2.1 km/s", u::pressure()); });
   EXPECT_EQ(message, "expected a pressure (e.g. '0.7 GPa'), got a velocity 'km/s'");
 
   const std::string energy = invalid_argument_message([] { u::parse_as("1 kJ/kg", u::energy()); });
@@ -195,8 +187,7 @@ TEST(UnitsParseAs, DimensionMismatchSaysWhatWasExpected) {
   const std::string force = invalid_argument_message([] { u::parse_as("3 N", u::pressure()); });
   EXPECT_NE(force.find("L^1 M^1 T^-2 'N'"), std::string::npos) << force;
 
-  const std::string number =
-      invalid_argument_message([] { u::parse_as("3 GPa", u::dimensionless()); });
+  const std::string number = invalid_argument_message([] { u::parse_as("3 GPa", u::dimensionless()); });
   EXPECT_NE(number.find("expected a dimensionless number"), std::string::npos) << number;
 
   EXPECT_THROW(u::parse_as("300 K", u::time()), std::invalid_argument);

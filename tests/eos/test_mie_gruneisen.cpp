@@ -69,7 +69,7 @@ TEST(MieGruneisenEos, SoundSpeedMatchesIsentropicDerivative) {
     const Eos* eos;
     double rho, e;
   };
-  const Case cases[] = {{&kSteel, 8.3, 0.02},  {&kSteel, 7.6, 0.005},  {&kSteel, 7.85, 0.0},
+  const Case cases[] = {{&kSteel, 8.3, 0.02},   {&kSteel, 7.6, 0.005},  {&kSteel, 7.85, 0.0},
                         {&kCopper, 10.5, 0.03}, {&kCopper, 8.6, 0.002}, {&kCopper, 9.2, 0.0}};
   for (const auto& c : cases) {
     const auto pt = eval(*c.eos, c.rho, c.e);

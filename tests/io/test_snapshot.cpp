@@ -69,9 +69,7 @@ struct Sample {
             {"density", density.data(), density.size(), 1, "g/cm^3"},
             {"velocity", velocity.data(), density.size(), 2, "cm/us"}};
   }
-  std::vector<IntFieldView> int_fields() const {
-    return {{"material", material.data(), material.size()}};
-  }
+  std::vector<IntFieldView> int_fields() const { return {{"material", material.data(), material.size()}}; }
   std::vector<double> position, density, velocity;
   std::vector<std::int32_t> material;
 };
@@ -87,8 +85,7 @@ std::string read_error(const fs::path& file) {
 }
 
 /// Adds a raw dataset to an existing file, the way another tool (h5py) might.
-void add_dataset(const fs::path& file, const char* name, hid_t type, const void* data,
-                 hsize_t count) {
+void add_dataset(const fs::path& file, const char* name, hid_t type, const void* data, hsize_t count) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   const hid_t space = H5Screate_simple(1, &count, nullptr);
@@ -315,8 +312,11 @@ TEST_F(SnapshotIo, WideIntegersAreReadWhenTheyFit) {
 TEST_F(XdmfIndex, WritesWellFormedTemporalCollection) {
   std::vector<XdmfEntry> entries;
   for (int i = 0; i < 3; ++i) {
-    entries.push_back({"snap_" + std::to_string(i) + ".h5", 0.5 * i, 5,
-                       {{"position", 2}, {"density", 1}, {"velocity", 2}}, {"material"}});
+    entries.push_back({"snap_" + std::to_string(i) + ".h5",
+                       0.5 * i,
+                       5,
+                       {{"position", 2}, {"density", 1}, {"velocity", 2}},
+                       {"material"}});
   }
   const fs::path file = dir_ / "run.xmf";
   write_xdmf(file, entries);
@@ -340,7 +340,7 @@ TEST_F(XdmfIndex, WritesWellFormedTemporalCollection) {
   }
   EXPECT_EQ(count_of(xml, "Name=\"velocity_x\""), 3u);
   EXPECT_EQ(count_of(xml, "Name=\"velocity_y\""), 3u);
-  EXPECT_EQ(count_of(xml, "Name=\"position"), 0u);  // geometry, not an attribute
+  EXPECT_EQ(count_of(xml, "Name=\"position"), 0u);          // geometry, not an attribute
   EXPECT_NE(xml.find(">0 1 1 1 5 1<"), std::string::npos);  // hyperslab of component y
   EXPECT_NE(xml.find("NumberType=\"Int\" Precision=\"4\""), std::string::npos);
 }

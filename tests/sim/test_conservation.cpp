@@ -40,7 +40,8 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   // The run must have done something: kinetic energy exchanged with internal energy.
   EXPECT_GT(std::abs(end.kinetic_energy - start.kinetic_energy), 1e-3 * start.total_energy());
   EXPECT_EQ(end.mass, start.mass);
-  const double energy_ledger = sim.ledger.boundary_work - sim.ledger.smoothing_to_ledger + sim.ledger.energy_floor_added;
+  const double energy_ledger =
+      sim.ledger.boundary_work - sim.ledger.smoothing_to_ledger + sim.ledger.energy_floor_added;
   // Pure FLIP never needs the energy floor here; with PIC smoothing returned to internal energy
   // the per-particle share can be negative, and any floor applied is booked in the ledger.
   // Known weakness: in the axisymmetric collision a particle next to the axis, squeezed and
@@ -59,11 +60,11 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, ClosedBox,
-    ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}},
-                      Variant{"planar", {"numerics.flip=0.9"}},
+    ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}}, Variant{"planar", {"numerics.flip=0.9"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.smoothing_energy=ledger"}},
                       Variant{"planar", {"numerics.time_centred_pressure=false"}},
-                      Variant{"planar", {"numerics.half_step_velocity=reprojected"}}, Variant{"axisymmetric", {"numerics.half_step_velocity=reprojected"}},
+                      Variant{"planar", {"numerics.half_step_velocity=reprojected"}},
+                      Variant{"axisymmetric", {"numerics.half_step_velocity=reprojected"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.half_step_velocity=reprojected"}}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
@@ -113,7 +114,7 @@ radius = 0.2
   const auto start = conserved_sums(sim.particles, 1).back();
   testing::advance(sim, 40);
   const auto end = conserved_sums(sim.particles, 1).back();
-  ASSERT_EQ(sim.ledger.outflow_mass, 0.0);  // nothing reached the sides
+  ASSERT_EQ(sim.ledger.outflow_mass, 0.0);                    // nothing reached the sides
   EXPECT_GT(end.kinetic_energy, 1.2 * start.kinetic_energy);  // it did expand
   const double scale = start.mass * 0.3;
   EXPECT_LE(std::abs(end.momentum_x - start.momentum_x) / scale, 1e-13);

@@ -27,8 +27,8 @@ std::string gravity_box(const std::string& geometry, double g, const std::string
          "\ny_min = 0.0\ny_max = " + hgt + "\ncell = 0.0625\n[boundaries]\ny_min = \"" + (axi ? "axis" : "wall") +
          "\"\n[[materials]]\nname = \"gas\"\n[materials.eos]\ntype = \"ideal_gas\"\ngamma = 1.4\n"
          "[[bodies]]\nmaterial = \"gas\"\ndensity = 1.0\npressure = 1.0\n[bodies.shape]\ntype = \"rectangle\"\n"
-         "x_min = 0.0\nx_max = " + w + "\ny_min = 0.0\ny_max = " + hgt + "\n" +
-         "[body_force]\ntype = \"gravity\"\nacceleration = " +
+         "x_min = 0.0\nx_max = " +
+         w + "\ny_min = 0.0\ny_max = " + hgt + "\n" + "[body_force]\ntype = \"gravity\"\nacceleration = " +
          (axi ? "[" + std::to_string(-g) + ", 0.0]" : "[0.0, " + std::to_string(-g) + "]") + "\n" + extra;
 }
 
@@ -108,7 +108,8 @@ std::string manufactured_scene(const std::string& extra = "") {
          "[viscosity]\nlinear = 0.0\nquadratic = 0.0\n[body_force]\ntype = \"manufactured_wave\"\namplitude = 0.01\n"
          "[[materials]]\nname = \"gas\"\n[materials.eos]\ntype = \"ideal_gas\"\ngamma = 1.4\n"
          "[[bodies]]\nmaterial = \"gas\"\ndensity = 1.0\npressure = 1.0\n[bodies.shape]\ntype = \"rectangle\"\n"
-         "x_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n" + extra;
+         "x_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n" +
+         extra;
 }
 
 TEST(BodyForce, RestartIsBitForBitWithLabelsAndLedger) {

@@ -97,10 +97,10 @@ TEST_P(ContactBox, ConservesMomentumAndEnergyAndActs) {
   EXPECT_LT(l.contact_work, -1e-6 * start.total_energy());  // an inelastic impact: it took energy
   if (sim.settings.contact_heat_to_internal)
     EXPECT_NEAR(l.contact_heat, -l.contact_work, 1e-12 * start.total_energy());  // all of it returned
-  else
-    EXPECT_EQ(l.contact_heat, 0.0);
+  else EXPECT_EQ(l.contact_heat, 0.0);
   EXPECT_EQ(end.mass, start.mass);
-  const double ledger = l.boundary_work - l.smoothing_to_ledger + l.energy_floor_added + l.contact_work + l.contact_heat;
+  const double ledger =
+      l.boundary_work - l.smoothing_to_ledger + l.energy_floor_added + l.contact_work + l.contact_heat;
   const double drift = std::abs(end.total_energy() - start.total_energy() - ledger) / start.total_energy();
   EXPECT_LE(drift, 1e-12);
   const double scale = force_impulse + l.boundary_impulse_magnitude;
@@ -109,21 +109,22 @@ TEST_P(ContactBox, ConservesMomentumAndEnergyAndActs) {
     EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - l.boundary_impulse_y) / scale, 1e-12);
   std::string label = v.contact;
   std::replace(label.begin(), label.end(), '\n', ' ');
-  std::cout << "[ measured ] " << v.geometry << " " << label
-            << ": energy drift " << drift << ", contact work / E0 " << l.contact_work / start.total_energy()
-            << ", contact steps " << contact_steps << "\n";
+  std::cout << "[ measured ] " << v.geometry << " " << label << ": energy drift " << drift << ", contact work / E0 "
+            << l.contact_work / start.total_energy() << ", contact steps " << contact_steps << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, ContactBox,
-    ::testing::Values(Variant{"planar", "[contact]\n"}, Variant{"axisymmetric", "[contact]\n"},
-                      Variant{"planar", "[contact]\nfriction = 0.3\n"},
-                      Variant{"axisymmetric", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n"},
-                      // The re-projected half-step velocity rebooks the contact's energy terms.
-                      Variant{"planar", "[contact]\nfriction = 0.3\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
-                      Variant{"axisymmetric", "[contact]\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
-                      Variant{"planar", "[contact]\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
-                      Variant{"planar", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"}),
+    ::testing::Values(
+        Variant{"planar", "[contact]\n"}, Variant{"axisymmetric", "[contact]\n"},
+        Variant{"planar", "[contact]\nfriction = 0.3\n"},
+        Variant{"axisymmetric", "[contact]\nfriction = 0.3\nheat = \"ledger\"\n"},
+        // The re-projected half-step velocity rebooks the contact's energy terms.
+        Variant{"planar", "[contact]\nfriction = 0.3\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+        Variant{"axisymmetric", "[contact]\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+        Variant{"planar", "[contact]\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"},
+        Variant{"planar",
+                "[contact]\nfriction = 0.3\nheat = \"ledger\"\n[numerics]\nhalf_step_velocity = \"reprojected\"\n"}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 /// Two steel blocks 0.5 cm long meeting at x = 1 with +-10 m/s (uniaxial strain).
@@ -138,7 +139,8 @@ y_max = 0.0625
 cell = 0.03125
 [output]
 times = [1.5]
-)") + (contact ? "[contact]\n" : "") + kSteel + R"([[bodies]]
+)") + (contact ? "[contact]\n" : "") +
+         kSteel + R"([[bodies]]
 material = "steel"
 density = "7.85 g/cm3"
 velocity = ["10 m/s", 0]
@@ -189,8 +191,8 @@ TEST(Contact, HeadOnBlocksReboundWithContactAndStickWithout) {
   const double without = left_momentum(false);
   std::cout << "[ measured ] left block momentum / incoming: with contact " << with / incoming << " (gap " << gap
             << " cm), one shared field " << without / incoming << "\n";
-  EXPECT_LT(with / incoming, -0.8);  // rebound (elastic theory: -1)
-  EXPECT_GT(gap, 0.001);             // they separated
+  EXPECT_LT(with / incoming, -0.8);     // rebound (elastic theory: -1)
+  EXPECT_GT(gap, 0.001);                // they separated
   EXPECT_GT(without / incoming, -0.5);  // stuck together: no clean rebound
 }
 

@@ -63,8 +63,9 @@ void warp_layout_and_force(Simulation& sim, YWarp y_warp) {
 }
 
 double max_interior_force(const std::string& shape, const std::string& geometry) {
-  const auto scene = testing::scene_from_text(kBox, {"numerics.shape=" + shape, "grid.geometry=" + geometry,
-                                                     geometry == "axisymmetric" ? "boundaries.y_min=axis" : "boundaries.y_min=wall"});
+  const auto scene =
+      testing::scene_from_text(kBox, {"numerics.shape=" + shape, "grid.geometry=" + geometry,
+                                      geometry == "axisymmetric" ? "boundaries.y_min=axis" : "boundaries.y_min=wall"});
   Simulation sim(scene);
   warp_layout_and_force(sim, [](double) { return 0.4; });
   const Grid& g = sim.grid;
@@ -81,9 +82,7 @@ double max_interior_force(const std::string& shape, const std::string& geometry)
   return worst / (1.0 * g.h());  // force scale of one cell face: P * h (unit depth)
 }
 
-TEST(PatchTest, GimpUniformPressureGivesZeroInteriorForce) {
-  EXPECT_LE(max_interior_force("gimp", "planar"), 1e-13);
-}
+TEST(PatchTest, GimpUniformPressureGivesZeroInteriorForce) { EXPECT_LE(max_interior_force("gimp", "planar"), 1e-13); }
 
 TEST(PatchTest, GimpAxialForceVanishesInAxisymmetricGeometry) {
   EXPECT_LE(max_interior_force("gimp", "axisymmetric"), 1e-12);

@@ -99,8 +99,8 @@ TEST(DeviatorUpdate, SimpleShearWithRotationIsSecondOrderInTime) {
     Deviator s;
     const double dt = 1.0 / steps, g = 1.0;
     for (int k = 0; k < steps; ++k) advance_deviator(s, l, dt, g, 1e30);
-    return std::max({std::abs(s.xy - std::sin(1.0)), std::abs(s.xx - (1 - std::cos(1.0))),
-                     std::abs(s.yy + (1 - std::cos(1.0)))});
+    return std::max(
+        {std::abs(s.xy - std::sin(1.0)), std::abs(s.xx - (1 - std::cos(1.0))), std::abs(s.yy + (1 - std::cos(1.0)))});
   };
   const double e1 = error(50), e2 = error(100), e3 = error(200);
   EXPECT_LT(e2, 1e-5);

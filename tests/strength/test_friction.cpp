@@ -23,7 +23,8 @@ y_min = 0.0
 y_max = 0.5
 cell = 0.03125
 [boundaries]
-y_min_friction = )" + std::to_string(mu) + R"(
+y_min_friction = )" +
+         std::to_string(mu) + R"(
 [[materials]]
 name = "steel"
 [materials.eos]
@@ -84,8 +85,7 @@ Outcome run(double mu, int steps, const std::vector<std::string>& overrides = {}
           // Friction never drives the slip: after it, the slip keeps its sign or is stopped.
           const double slip_after = g.velocity_x[n] + g.delta_x[n];
           if (std::abs(jt) > tol && jt * slip_after > 0.0) ++o.violations;
-          if (jn > 0.0 && mu > 0.0)
-            (std::abs(jt) >= mu * jn - tol ? o.sliding_nodes : o.sticking_nodes) += 1;
+          if (jn > 0.0 && mu > 0.0) (std::abs(jt) >= mu * jn - tol ? o.sliding_nodes : o.sticking_nodes) += 1;
         }
     }
     sim.time += sim.dt;
@@ -94,8 +94,9 @@ Outcome run(double mu, int steps, const std::vector<std::string>& overrides = {}
   const auto end = conserved_sums(sim.particles, 1).back();
   const auto& l = sim.ledger;
   o.kinetic0 = start.kinetic_energy;
-  o.energy_drift = (end.total_energy() - start.total_energy() - l.boundary_work + l.smoothing_to_ledger -
-                    l.energy_floor_added) / start.total_energy();
+  o.energy_drift =
+      (end.total_energy() - start.total_energy() - l.boundary_work + l.smoothing_to_ledger - l.energy_floor_added) /
+      start.total_energy();
   o.friction_work = l.friction_work;
   o.boundary_work = l.boundary_work;
   o.momentum_x_change = end.momentum_x - start.momentum_x;

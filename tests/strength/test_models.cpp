@@ -40,7 +40,8 @@ c0 = "4.67 km/s"
 n = 5
 gruneisen = 2
 [materials.strength]
-)" + strength + R"(
+)" + strength +
+         R"(
 [[bodies]]
 material = "steel"
 density = "7.85 g/cm3"

@@ -114,8 +114,8 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   EXPECT_GT(start.kinetic_energy - end.kinetic_energy, 0.3 * start.kinetic_energy);
   double steel_eps = 0, copper_eps = 0;
   for (std::size_t p = 0; p < ps.size(); ++p)
-    (ps.material[p] == 0 ? steel_eps : copper_eps) = std::max(ps.material[p] == 0 ? steel_eps : copper_eps,
-                                                                ps.plastic_strain[p]);
+    (ps.material[p] == 0 ? steel_eps : copper_eps) =
+        std::max(ps.material[p] == 0 ? steel_eps : copper_eps, ps.plastic_strain[p]);
   EXPECT_GT(steel_eps, 0.01);
   EXPECT_GT(copper_eps, 0.01);
 
@@ -123,9 +123,9 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   const double ledger = sim.ledger.boundary_work - sim.ledger.smoothing_to_ledger + sim.ledger.energy_floor_added;
   const double drift = std::abs(end.total_energy() - start.total_energy() - ledger) / start.total_energy();
   EXPECT_LE(drift, 1e-12);
-  std::cout << "[ measured ] " << v.geometry << (v.gas ? " +gas" : "") << ": energy drift " << drift
-            << ", floors " << sim.ledger.energy_floor_count << ", max plastic strain steel " << steel_eps
-            << " copper " << copper_eps << "\n";
+  std::cout << "[ measured ] " << v.geometry << (v.gas ? " +gas" : "") << ": energy drift " << drift << ", floors "
+            << sim.ledger.energy_floor_count << ", max plastic strain steel " << steel_eps << " copper " << copper_eps
+            << "\n";
   EXPECT_LE(std::abs(sim.ledger.boundary_work) / start.total_energy(), 1e-13);  // fixed walls: no work
   const double scale = force_impulse + sim.ledger.boundary_impulse_magnitude;
   EXPECT_LE(std::abs(end.momentum_x - start.momentum_x - sim.ledger.boundary_impulse_x) / scale, 1e-12);
@@ -133,16 +133,18 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
     EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - sim.ledger.boundary_impulse_y) / scale, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Variants, SolidBox,
-    ::testing::Values(Variant{"planar", false, {}}, Variant{"axisymmetric", false, {}},
-                      Variant{"planar", true, {}},
-                      Variant{"planar", false,
-                              {"materials.0.strength.lambda1=\"1e4 Pa*s\"", "materials.1.strength.lambda2=\"1e4 Pa*s\""}},
-                      Variant{"planar", false, {"numerics.time_centred_pressure=false"}},
-                      Variant{"planar", false, {"numerics.half_step_velocity=reprojected"}}, Variant{"axisymmetric", false, {"numerics.half_step_velocity=reprojected"}},
-                      Variant{"planar", true, {"numerics.half_step_velocity=reprojected"}}),
-    [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
+INSTANTIATE_TEST_SUITE_P(Variants, SolidBox,
+                         ::testing::Values(Variant{"planar", false, {}}, Variant{"axisymmetric", false, {}},
+                                           Variant{"planar", true, {}},
+                                           Variant{"planar",
+                                                   false,
+                                                   {"materials.0.strength.lambda1=\"1e4 Pa*s\"",
+                                                    "materials.1.strength.lambda2=\"1e4 Pa*s\""}},
+                                           Variant{"planar", false, {"numerics.time_centred_pressure=false"}},
+                                           Variant{"planar", false, {"numerics.half_step_velocity=reprojected"}},
+                                           Variant{"axisymmetric", false, {"numerics.half_step_velocity=reprojected"}},
+                                           Variant{"planar", true, {"numerics.half_step_velocity=reprojected"}}),
+                         [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 }  // namespace
 }  // namespace inchm

@@ -119,7 +119,8 @@ TEST(SolidRestart, RejectsADumpWithoutTheDeviator) {
   o.quiet = true;
   ASSERT_EQ(run_scene(testing::scene_from_text(gas), o), 0);
   std::string solid = gas;
-  solid += "[materials.strength]\ntype = \"ideal_elastoplastic\"\nyield_strength = \"0.1 GPa\"\nshear_modulus = \"1 GPa\"\n";
+  solid +=
+      "[materials.strength]\ntype = \"ideal_elastoplastic\"\nyield_strength = \"0.1 GPa\"\nshear_modulus = \"1 GPa\"\n";
   // (appended to the last [[materials]] table, "heavy")
   RunOptions r = o;
   r.out_dir = (base / "solid").string();

@@ -52,9 +52,9 @@ std::vector<std::string> names(const Simulation& sim) {
 TEST(StrengthPlan, SolidSceneGetsTheStrengthStagesAndFieldsGasSceneNone) {
   const auto solid_scene = testing::scene_from_text(solid_box("planar"));
   Simulation solid(solid_scene);
-  const std::vector<std::string> expected{"locate_particles", "project_to_grid", "predict_half_step",
-                                          "node_forces_with_deviator", "advance_nodes", "update_deviator",
-                                          "update_particles", "equation_of_state", "choose_time_step"};
+  const std::vector<std::string> expected{"locate_particles",          "project_to_grid",   "predict_half_step",
+                                          "node_forces_with_deviator", "advance_nodes",     "update_deviator",
+                                          "update_particles",          "equation_of_state", "choose_time_step"};
   EXPECT_EQ(names(solid), expected);
   seed_particles(solid);
   EXPECT_TRUE(solid.particles.has_strength);

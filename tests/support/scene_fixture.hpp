@@ -1,10 +1,10 @@
 #pragma once
 // Test support: scenes from inline TOML text, and stepping a Simulation without output.
+#include <unistd.h>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
