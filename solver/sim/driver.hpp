@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "processes/process.hpp"
 #include "scene/scene.hpp"
 
 namespace inchm {
@@ -15,6 +16,8 @@ struct RunOptions {
   std::string restart_file;   ///< continue from this snapshot, ledger included (M20)
   std::string initial_state;  ///< start from particles in this HDF5 file instead of the bodies (M24)
   bool quiet = false;         ///< no progress lines
+  /// The processes to choose from (null: process_registry(); tests add their own).
+  const ProcessRegistry* processes = nullptr;
 };
 
 /// Returns the process exit code (0 ok, 3 numerical failure). Bad input throws InputError

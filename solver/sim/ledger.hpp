@@ -1,37 +1,66 @@
 #pragma once
 /// @file ledger.hpp
-/// @brief Running totals that make the energy balance auditable in open problems.
+/// @brief Running totals that make the mass, momentum and energy balances auditable in open
+/// problems, each term declared once.
 ///
-/// Closed box: total energy = initial. Open problem:
+/// A term is declared once (name, unit, doc, the balance it enters and with which sign); that
+/// one table drives the balance (sim/balance.hpp), the history.csv columns, the snapshot
+/// attributes "ledger_<name>", the restart, summary.json's "ledger" object and the unit tests'
+/// balance helper. The core terms are core_ledger_terms(); a process declares its own in its
+/// ProcessSpec (processes/process.hpp). Every known term is registered in every run (zero when
+/// its process is off), so the output columns do not depend on the scene; a restart requires
+/// the terms of the processes the scene runs.
+///
+/// Closed box: total energy = initial. Open problem (the Energy terms, in declaration order):
 ///   E_total(t) = E_total(0) + boundary_work - outflow_energy - smoothing_to_ledger
 ///                + energy_floor_added + body_force_work + contact_work + contact_heat.
 /// The FLIP transfer mismatch is always returned to internal energy; its total is reported so
 /// the size of the correction is visible.
 
+#include <string>
+#include <string_view>
+#include <vector>
+
 namespace inchm {
 
-struct Ledger {
-  double boundary_work = 0;       ///< work done on the material by walls and pistons [g cm^2/us^2]
-  double boundary_impulse_x = 0;  ///< impulse of wall and piston reactions [g cm/us]
-  double boundary_impulse_y = 0;
-  double boundary_impulse_magnitude = 0;  ///< sum of |reaction impulse| over nodes and steps (round-off scale)
-  double friction_work = 0;          ///< the part of boundary_work done by wall friction (< 0: kinetic energy lost)
-  double smoothing_dissipation = 0;  ///< kinetic energy removed by PIC velocity smoothing
-  double smoothing_to_ledger = 0;    ///< the part of it not returned to internal energy
-  double transfer_mismatch = 0;      ///< FLIP grid-to-particle kinetic energy mismatch, returned to E
-  double outflow_mass = 0;           ///< [g]
-  double outflow_momentum_x = 0, outflow_momentum_y = 0;
-  double outflow_energy = 0;      ///< kinetic + internal energy carried out
-  long energy_floor_count = 0;    ///< times a particle's negative E was raised to 0 (counted, never hidden)
-  double energy_floor_added = 0;  ///< internal energy those floors added
-  double body_force_work = 0;     ///< work of the body force, dt sum_i f_body,i . v_i^{n+1/2}
-  double body_force_impulse_x = 0, body_force_impulse_y = 0;  ///< dt sum_i f_body,i [g cm/us]
-  /// Contact (M6): kinetic energy the contact corrections added to the grid (< 0: removed); with
-  /// [contact] heat = "internal" the same amount is given back as internal energy (contact_heat)
-  /// and it is not part of the balance; with heat = "ledger" it is (like boundary_work).
-  double contact_work = 0;
-  double contact_heat = 0;              ///< internal energy given to particles by the contact
-  double contact_impulse_residual = 0;  ///< |sum of the contact's momentum changes| (round-off scale)
+/// The balance a ledger term enters.
+enum class Budget { None, Mass, MomentumX, MomentumY, Energy };
+
+/// One running total, declared once.
+struct LedgerTerm {
+  std::string name;  ///< history.csv column, summary.json "ledger" key, snapshot attribute "ledger_" + name
+  std::string unit;  ///< e.g. "g cm^2/us^2"
+  std::string doc;
+  Budget budget = Budget::None;  ///< None: a diagnostic (a part of another term, a round-off scale, a count)
+  /// +1: brought into the system from outside (expected = initial + term); -1: carried out of it
+  /// (expected = initial - term). Unused for Budget::None.
+  int sign = 0;
+  bool count = false;  ///< an integer count (written as one)
+  std::string owner;   ///< the process that books it ("" for the core scheme)
+};
+
+/// The core scheme's terms: boundaries (walls, pistons, friction), outflow, velocity smoothing,
+/// the FLIP transfer and the energy floor.
+const std::vector<LedgerTerm>& core_ledger_terms();
+
+/// The running totals of one run: one double per registered term.
+class Ledger {
+ public:
+  /// Register a term (its value starts at 0); a name may be registered once.
+  void add(LedgerTerm term);
+  /// The running total of a term by name; an unknown name is a programming error (std::logic_error).
+  double& operator[](std::string_view name) { return values_[slot(name)]; }
+  double operator[](std::string_view name) const { return values_[slot(name)]; }
+  const std::vector<LedgerTerm>& terms() const { return terms_; }
+  /// Values in the order of terms().
+  std::vector<double>& values() { return values_; }
+  const std::vector<double>& values() const { return values_; }
+  bool has(std::string_view name) const;
+
+ private:
+  std::size_t slot(std::string_view name) const;
+  std::vector<LedgerTerm> terms_;
+  std::vector<double> values_;
 };
 
 }  // namespace inchm

@@ -6,14 +6,12 @@
 
 #include "core/errors.hpp"
 #include "stages/stages.hpp"
-#include "stages/strength.hpp"
 
 namespace inchm {
 
-Simulation::Simulation(const scene::Scene& scene)
+Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registry)
     : geometry(scene.geometry),
-      grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y,
-           scene.contact ? static_cast<int>(scene.bodies.size()) : 1),
+      grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y),
       boundaries(scene.sides),
       scene_(&scene) {
   settings.shape = scene.shape;
@@ -39,19 +37,15 @@ Simulation::Simulation(const scene::Scene& scene)
       const auto& sreg = strength_registry();
       auto st = std::find_if(sreg.begin(), sreg.end(), [&](const auto& e) { return e.first == sb->text("type"); });
       materials.back().strength = st->second.make(*sb, *materials.back().eos);
-      particles.has_strength = true;  // the deviator fields are allocated from here on
     }
   }
-  if (scene.contact) {
-    settings.contact = true;
-    settings.contact_friction = scene.contact->real("friction");
-    settings.contact_gap_check = scene.contact->flag("gap_check");
-    settings.contact_gap_tolerance = scene.contact->real("gap_tolerance");
-    settings.contact_heat_to_internal = scene.contact->text("heat") == "internal";
-    particles.has_fields = true;
+  for (const auto& t : core_ledger_terms()) ledger.add(t);
+  for (const auto& spec : registry) {
+    for (const auto& t : spec.ledger_terms) ledger.add(t);
+    if (!spec.enabled(scene)) continue;
+    processes.push_back(spec.make(*this));
+    process_names.push_back(spec.name);
   }
-  body_force.model = make_body_force(scene);
-  particles.has_labels = body_force && body_force.model->needs_labels();
   plan = build_step_plan(*this);
 }
 
@@ -61,11 +55,15 @@ void Simulation::index_materials() {
     materials[static_cast<std::size_t>(particles.material[p])].particles.push_back(static_cast<std::int32_t>(p));
 }
 
-void Simulation::evaluate_eos() {
+void Simulation::evaluate_material_eos() {
   auto& ps = particles;
   for (const auto& m : materials)
     m.eos->evaluate({&m.particles, ps.density.data(), ps.energy.data(), ps.pressure.data(), ps.sound_speed.data()});
-  if (ps.has_strength) evaluate_strength(*this);
+}
+
+void Simulation::evaluate_eos() {
+  evaluate_material_eos();
+  for (const auto& p : processes) p->after_eos(*this);
 }
 
 void seed_particles(Simulation& sim) {
@@ -135,11 +133,7 @@ void seed_particles(Simulation& sim) {
   if (ps.size() == 0)
     throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
   for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
-  if (ps.has_fields) ps.field = body_of;  // contact: each body its own velocity field
-  if (ps.has_labels) {                    // the Lagrangian label is where the particle starts
-    ps.label_x = ps.x;
-    ps.label_y = ps.y;
-  }
+  for (const auto& p : sim.processes) p->seeded(sim, body_of);
 
   // Internal energy from what each body gave.
   std::vector<double> body_mass(scene.bodies.size(), 0.0);

@@ -12,11 +12,11 @@
 #include "grid/geometry.hpp"
 #include "grid/grid.hpp"
 #include "particles/particle_store.hpp"
+#include "processes/process.hpp"
 #include "scene/scene.hpp"
 #include "shape/shape_functions.hpp"
 #include "sim/ledger.hpp"
 #include "sim/step_plan.hpp"
-#include "sources/body_force.hpp"
 #include "strength/strength.hpp"
 
 namespace inchm {
@@ -46,11 +46,15 @@ struct SchemeSettings {
   bool contact_gap_check = true;         ///< contact only where particle domains touch (else: shared nodes)
   double contact_gap_tolerance = 0.01;   ///< gap [cells] below which domains count as touching
   bool contact_heat_to_internal = true;  ///< contact's kinetic-energy loss -> particles' E (else ledger)
+  /// Node weights that do not cancel at domain edges, and weights behind fixed sides folded
+  /// onto the face node (solids: their free and walled surfaces carry stress).
+  bool exact_edges = false;
 };
 
 class Simulation {
  public:
-  explicit Simulation(const scene::Scene& scene);
+  /// The processes of `registry` that the scene switches on configure it, in registry order.
+  explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry());
 
   const scene::Scene& scene() const { return *scene_; }
   Geometry geometry;
@@ -62,7 +66,9 @@ class Simulation {
   std::array<scene::BoundarySetting, 4> boundaries{};
   StepPlan plan;
   Ledger ledger;
-  BodyForceState body_force;  ///< the scene's body force (none: no model, no stage)
+  /// The scene's optional physics (processes/process.hpp), in registry order, and their names.
+  std::vector<std::unique_ptr<Process>> processes;
+  std::vector<std::string> process_names;
 
   double time = 0;
   long step = 0;
@@ -71,8 +77,10 @@ class Simulation {
   std::array<double, 4> piston_offset{};  ///< how far each piston face has moved in [cm]
   long contact_nodes = 0;                 ///< nodes where bodies were in contact in the last step (diagnostic)
 
-  /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c), then
-  /// each strength model (Y, G at that state; solids only).
+  /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c).
+  void evaluate_material_eos();
+  /// The EOS, then what the processes derive from it (Y, G of solids): for a state that did
+  /// not come from a step (seeding, restarts).
   void evaluate_eos();
   /// Rebuild per-material particle lists (after seeding, restarts and removals).
   void index_materials();

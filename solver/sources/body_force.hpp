@@ -1,7 +1,8 @@
 #pragma once
 /// @file body_force.hpp
 /// @brief Body forces (the rho g term of the momentum equation): a narrow interface, the
-/// per-simulation state, the factory from the scene's [body_force] block and the two stages.
+/// factory from the scene's [body_force] block. The process that runs it (its state, its two
+/// stages, its ledger terms) is processes/body_force/.
 ///
 /// Scene block [body_force], type = "gravity" (key acceleration [cm/us^2]) or
 /// "manufactured_wave" (see manufactured_wave.hpp); absent = no body force, no stage, no
@@ -44,22 +45,9 @@ class BodyForce {
                             std::vector<double>& gy) const = 0;
 };
 
-/// What a simulation keeps for its body force.
-struct BodyForceState {
-  std::unique_ptr<BodyForce> model;    ///< null: the scene has no body force
-  std::vector<double> gx, gy;          ///< particle accelerations at t^{n+1/2} [cm/us^2]
-  std::vector<double> node_x, node_y;  ///< f_body,i = sum_p S_ip m_p g_p [g cm/us^2]
-  explicit operator bool() const { return static_cast<bool>(model); }
-};
-
 /// The scene's body force, or null without a [body_force] block. Checks what the model needs
 /// from the rest of the scene (InputError naming the key otherwise); load_scene calls it so
 /// that `inchm check` reports these errors too.
 std::unique_ptr<BodyForce> make_body_force(const scene::Scene& scene);
-
-/// Stage: particle accelerations at t^{n+1/2}, scattered to the nodes and added to the force.
-void body_force(Simulation& sim);
-/// Stage: the work dt f_body . v^{n+1/2} and impulse dt f_body into the ledger.
-void body_force_work(Simulation& sim);
 
 }  // namespace inchm

@@ -37,6 +37,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "processes/contact/contact_process.hpp"
 #include "sim/simulation.hpp"
 #include "stages/constraints.hpp"
 #include "stages/parallel.hpp"
@@ -205,8 +206,8 @@ void resolve_contact(Simulation& sim) {
       for (int f = 0; f < fields; ++f)
         if (engaged(f)) g.contact_heat[i + f * layer] = -work / mass;
   });
-  sim.ledger.contact_work += sums[0];
-  sim.ledger.contact_impulse_residual += sums[1];
+  sim.ledger["contact_work"] += sums[0];
+  sim.ledger["contact_impulse_residual"] += sums[1];
   sim.contact_nodes = static_cast<long>(sums[2]);
 }
 
@@ -222,7 +223,7 @@ void contact_heating(Simulation& sim) {
     ps.energy[p] += q;
     acc[0] += ps.mass[p] * q;
   });
-  sim.ledger.contact_heat += sums[0];
+  sim.ledger["contact_heat"] += sums[0];
 }
 
 }  // namespace inchm

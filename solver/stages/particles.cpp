@@ -13,7 +13,6 @@
 #include "stages/parallel.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
-#include "stages/strength.hpp"
 
 namespace inchm {
 
@@ -143,11 +142,11 @@ void update_particles(Simulation& sim) {
     return sums;
   };
   const auto sums = pic_share ? run(std::true_type{}) : run(std::false_type{});
-  sim.ledger.transfer_mismatch += sums[0];
-  sim.ledger.smoothing_dissipation += sums[1];
-  if (!smoothing_to_internal) sim.ledger.smoothing_to_ledger += sums[1];
-  sim.ledger.energy_floor_added += sums[2];
-  sim.ledger.energy_floor_count += static_cast<long>(sums[3]);
+  sim.ledger["transfer_mismatch"] += sums[0];
+  sim.ledger["smoothing_dissipation"] += sums[1];
+  if (!smoothing_to_internal) sim.ledger["smoothing_to_ledger"] += sums[1];
+  sim.ledger["energy_floor_added"] += sums[2];
+  sim.ledger["energy_floor_count"] += sums[3];
   if (sums[4] > 0.0) {
     // Rare path: find the first bad particle in order, so the message is deterministic.
     for (std::size_t p = 0; p < n; ++p) {
@@ -163,7 +162,7 @@ void update_particles(Simulation& sim) {
   }
 }
 
-void equation_of_state(Simulation& sim) { sim.evaluate_eos(); }
+void equation_of_state(Simulation& sim) { sim.evaluate_material_eos(); }
 
 void remove_outflow(Simulation& sim) {
   auto& ps = sim.particles;
@@ -181,10 +180,10 @@ void remove_outflow(Simulation& sim) {
     any = true;
     keep[p] = 0;
     const double m = ps.mass[p];
-    sim.ledger.outflow_mass += m;
-    sim.ledger.outflow_momentum_x += m * ps.u[p];
-    sim.ledger.outflow_momentum_y += m * ps.w[p];
-    sim.ledger.outflow_energy += m * (0.5 * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]) + ps.energy[p]);
+    sim.ledger["outflow_mass"] += m;
+    sim.ledger["outflow_momentum_x"] += m * ps.u[p];
+    sim.ledger["outflow_momentum_y"] += m * ps.w[p];
+    sim.ledger["outflow_energy"] += m * (0.5 * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]) + ps.energy[p]);
   }
   if (!any) return;
   ps.compact(keep);
@@ -208,8 +207,7 @@ void choose_time_step(Simulation& sim) {
     fastest = std::max(fastest, c + speed + viscous);
     fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
   }
-  // Solids: the longitudinal elastic wave outruns the bulk sound speed (stages/strength.cpp).
-  if (ps.has_strength) fastest = std::max(fastest, strength_signal_speed(sim));
+  // Solids add the longitudinal elastic wave's limit as a stage of their own (strength_time_step).
   double dt = fastest > 0.0 ? std::min(s.cfl * h / fastest, s.max_dt) : s.max_dt;
   // The volume update V (1 + dt div) must stay well away from zero: near an axis or a centre
   // of convergence the divergence (hoop term ~ w / y) can outrun the sound-speed limit.

@@ -96,9 +96,9 @@ void reproject_half_step(Simulation& sim) {
         if ((g.contact_touching[i] >> f) & 1u)
           g.contact_heat[i + static_cast<std::size_t>(f) * layer] -= node / g.contact_mass[i];
   });
-  sim.ledger.boundary_work += sums[0];
-  sim.ledger.friction_work += sums[1];
-  sim.ledger.contact_work += sums[2];
+  sim.ledger["boundary_work"] += sums[0];
+  sim.ledger["friction_work"] += sums[1];
+  sim.ledger["contact_work"] += sums[2];
 }
 
 }  // namespace inchm

@@ -86,9 +86,9 @@ void smooth_velocity_in_shocks(Simulation& sim) {
     ps.w[p] = uy;
   });
   const double removed = sums[0], heat_total = sums[1];
-  sim.ledger.smoothing_dissipation += removed;
+  sim.ledger["smoothing_dissipation"] += removed;
   if (!to_internal || !(heat_total > 0.0)) {
-    sim.ledger.smoothing_to_ledger += removed;
+    sim.ledger["smoothing_to_ledger"] += removed;
     return;
   }
   const double scale = removed / heat_total;

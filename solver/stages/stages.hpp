@@ -17,16 +17,17 @@ namespace inchm {
 
 class Simulation;
 
-void locate_particles(Simulation& sim);           ///< shape weights and gradients at x^n
-void project_to_grid(Simulation& sim);            ///< node mass and momentum, v_i^n
-void pressure_at_n(Simulation& sim);              ///< sigma* = P^n + q^n (first order in time; for comparison)
-void predict_half_step(Simulation& sim);          ///< sigma* = P^{n+1/2} + q from a half-step predictor
+void locate_particles(Simulation& sim);  ///< shape weights and gradients at x^n
+void project_to_grid(Simulation& sim);   ///< node mass and momentum, v_i^n
+/// div v^n, q and sigma* = P^n + q^n from the constrained v^n (left in the grid's half-step
+/// arrays for the deviator predictor); the first-order variant stops here.
+void pressure_at_n(Simulation& sim);
+void predict_density_energy(Simulation& sim);     ///< rho*, E* at n+1/2 from div v^n (the predictor)
+void pressure_at_half_step(Simulation& sim);      ///< sigma* = P(rho*, E*) + q per material
 void node_forces(Simulation& sim);                ///< f_i
 void advance_nodes(Simulation& sim);              ///< v_i^{n+1/2}, v_i^{n+1}, boundary conditions, boundary work
-void resolve_contact(Simulation& sim);            ///< contact between bodies' velocity fields (M6; stages/contact.cpp)
 void reproject_half_step(Simulation& sim);        ///< v^{n+1/2} = v^n + P I dv / 2 (stages/reprojection.cpp)
 void update_particles(Simulation& sim);           ///< density, energy, velocity (FLIP/PIC), position, domain
-void contact_heating(Simulation& sim);            ///< the contact's kinetic-energy loss into the particles' E
 void smooth_velocity_in_shocks(Simulation& sim);  ///< momentum-conserving relaxation behind a shock switch
 void equation_of_state(Simulation& sim);          ///< P^{n+1}, c^{n+1}
 void remove_outflow(Simulation& sim);             ///< particles leaving through outflow sides

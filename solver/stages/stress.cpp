@@ -6,7 +6,6 @@
 #include "sim/simulation.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
-#include "stages/strength.hpp"
 
 namespace inchm {
 namespace {
@@ -45,21 +44,22 @@ void pressure_at_n(Simulation& sim) {
   }
 }
 
-void predict_half_step(Simulation& sim) {
+void predict_density_energy(Simulation& sim) {
   auto& ps = sim.particles;
   const double half_dt = 0.5 * sim.dt;
   const std::size_t n = ps.size();
-  // div v^n, q and P^n + q as in the first-order variant, then density and energy at n+1/2
-  // from that divergence (explicit predictor), then the EOS.
-  pressure_at_n(sim);
+  // Density and energy at n+1/2 from div v^n and P^n + q (explicit predictor).
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
     const double div = ps.div_n[p], rho = ps.density[p];
     ps.rho_work[p] = rho / (1.0 + half_dt * div);
     ps.energy_work[p] = ps.energy[p] - half_dt * ps.stress_half[p] * div / rho;
   }
-  // Solids: S at n+1/2 and its half-step work in E* (stages/strength.cpp).
-  if (ps.has_strength) predict_deviator(sim);
+}
+
+void pressure_at_half_step(Simulation& sim) {
+  auto& ps = sim.particles;
+  const std::size_t n = ps.size();
   for (const auto& m : sim.materials)
     m.eos->evaluate(
         {&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_work.data()});

@@ -80,10 +80,10 @@ void locate_particles(Simulation& sim) {
   const ShapeKind kind = sim.settings.shape;
   // Solids: free surfaces carry stress, so the node weights at domain edges must not cancel
   // (shape_functions.hpp); gas scenes keep the original arithmetic.
-  const bool exact_edges = ps.has_strength;
+  const bool exact_edges = sim.settings.exact_edges;
   // Contact: a particle's stencil lives in its body's layer of the node arrays; adding
   // field * rows to the first row makes grid.index() land there (grid.hpp).
-  const bool fields = ps.has_fields;
+  const bool fields = g.fields() > 1;
   const int rows = g.rows();
   // Solids only (their free and walled surfaces carry stress); gas scenes keep their bits.
   const FoldSides fold_x = exact_edges ? fold_sides(sim, 0) : FoldSides{};
@@ -129,32 +129,15 @@ void locate_particles(Simulation& sim) {
 void project_to_grid(Simulation& sim) {
   auto& ps = sim.particles;
   Grid& g = sim.grid;
-  if (ps.has_fields) {
-    // Contact: each body's mass gradient sum_p m_p grad S_ip as well, for the interface normal.
-    scatter_to_nodes<5>(
-        ps.size(), g.node_count(),
-        {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(), g.mass_gradient_y.data()},
-        sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
-          const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
-          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
-            out[0][i] += s * m;
-            out[1][i] += s * mu;
-            out[2][i] += s * mw;
-            out[3][i] += m * dx;
-            out[4][i] += m * dy;
-          });
-        });
-  } else {
-    scatter_to_nodes<3>(ps.size(), g.node_count(), {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()},
-                        sim.scatter_buffer, [&](std::size_t p, std::array<double*, 3>& out) {
-                          const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
-                          for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
-                            out[0][i] += s * m;
-                            out[1][i] += s * mu;
-                            out[2][i] += s * mw;
-                          });
+  scatter_to_nodes<3>(ps.size(), g.node_count(), {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()},
+                      sim.scatter_buffer, [&](std::size_t p, std::array<double*, 3>& out) {
+                        const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                          out[0][i] += s * m;
+                          out[1][i] += s * mu;
+                          out[2][i] += s * mw;
                         });
-  }
+                      });
   const std::size_t nodes = g.node_count();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nodes; ++i) {

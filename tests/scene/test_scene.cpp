@@ -122,15 +122,15 @@ TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
   Simulation sim(s);
   std::vector<std::string> names;
   for (const auto& st : sim.plan) names.push_back(st.name);
-  const std::vector<std::string> expected{"locate_particles",  "project_to_grid", "predict_half_step",
-                                          "node_forces",       "advance_nodes",   "update_particles",
-                                          "equation_of_state", "choose_time_step"};
+  const std::vector<std::string> expected{
+      "locate_particles", "project_to_grid", "pressure_at_n",    "predict_density_energy", "pressure_at_half_step",
+      "node_forces",      "advance_nodes",   "update_particles", "equation_of_state",      "choose_time_step"};
   EXPECT_EQ(names, expected);
   // The shock-switched smoothing stage joins the plan only when asked for.
   const auto smoothed_scene = testing::scene_from_text(kMinimal, {"numerics.flip_in_shocks=0.9"});
   Simulation smoothed(smoothed_scene);
   ASSERT_EQ(smoothed.plan.size(), expected.size() + 1);
-  EXPECT_EQ(smoothed.plan[6].name, "smooth_velocity_in_shocks");
+  EXPECT_EQ(smoothed.plan[8].name, "smooth_velocity_in_shocks");
   const auto open =
       testing::scene_from_text(kMinimal, {"boundaries.x_max=outflow", "numerics.time_centred_pressure=false"});
   Simulation sim2(open);

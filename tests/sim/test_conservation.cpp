@@ -23,39 +23,31 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   Simulation sim(scene);
   seed_particles(sim);
   const auto start = conserved_sums(sim.particles, 2).back();
+  const Baseline base = baseline_of(sim);
   // Momentum balance holds only up to the round-off of sums of large, cancelling node forces
   // and wall reactions; their summed magnitude is the scale it is measured against.
-  double force_impulse = 0;
-  choose_time_step(sim);
-  for (int k = 0; k < 1000; ++k) {
-    sim.dt = sim.dt_stable;
-    for (const auto& stage : sim.plan) stage.run(sim);
-    for (std::size_t i = 0; i < sim.grid.node_count(); ++i)
-      force_impulse += sim.dt * std::hypot(sim.grid.force_x[i], sim.grid.force_y[i]);
-    sim.time += sim.dt;
-    ++sim.step;
-  }
+  testing::ForceImpulse force_impulse;
+  testing::advance(sim, 1000, force_impulse);
   const auto end = conserved_sums(sim.particles, 2).back();
 
   // The run must have done something: kinetic energy exchanged with internal energy.
   EXPECT_GT(std::abs(end.kinetic_energy - start.kinetic_energy), 1e-3 * start.total_energy());
   EXPECT_EQ(end.mass, start.mass);
-  const double energy_ledger =
-      sim.ledger.boundary_work - sim.ledger.smoothing_to_ledger + sim.ledger.energy_floor_added;
   // Pure FLIP never needs the energy floor here; with PIC smoothing returned to internal energy
   // the per-particle share can be negative, and any floor applied is booked in the ledger.
   // Known weakness: in the axisymmetric collision a particle next to the axis, squeezed and
   // re-expanded, needs the floor a few times; it is counted and booked, and the balance holds.
-  if (scene.numerics.real("flip") == 1.0 && v.geometry == "planar") EXPECT_EQ(sim.ledger.energy_floor_count, 0);
-  EXPECT_LE(std::abs(end.total_energy() - start.total_energy() - energy_ledger) / start.total_energy(), 1e-12);
+  if (scene.numerics.real("flip") == 1.0 && v.geometry == "planar") EXPECT_EQ(sim.ledger["energy_floor_count"], 0);
+  EXPECT_LE(std::abs(testing::balance_now(sim, base).energy_imbalance) / start.total_energy(), 1e-12);
   // Fixed walls do no work.
-  EXPECT_LE(std::abs(sim.ledger.boundary_work) / start.total_energy(), 1e-13);
+  EXPECT_LE(std::abs(sim.ledger["boundary_work"]) / start.total_energy(), 1e-13);
   // Momentum along x changes only by the wall impulse; in axisymmetric geometry radial
   // momentum is not a conserved quantity, so only x is checked there.
-  const double px_scale = force_impulse + sim.ledger.boundary_impulse_magnitude;
-  EXPECT_LE(std::abs(end.momentum_x - start.momentum_x - sim.ledger.boundary_impulse_x) / px_scale, 1e-12);
+  const double px_scale = force_impulse.total + sim.ledger["boundary_impulse_magnitude"];
+  const auto& l = sim.ledger;
+  EXPECT_LE(std::abs(balance_residual(end.momentum_x, start.momentum_x, l, Budget::MomentumX)) / px_scale, 1e-12);
   if (v.geometry == "planar")
-    EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - sim.ledger.boundary_impulse_y) / px_scale, 1e-12);
+    EXPECT_LE(std::abs(balance_residual(end.momentum_y, start.momentum_y, l, Budget::MomentumY)) / px_scale, 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -74,8 +66,8 @@ TEST(ClosedBoxLedger, SmoothingToLedgerIsBookedAndPositive) {
   Simulation sim(scene);
   seed_particles(sim);
   testing::advance(sim, 300);
-  EXPECT_GT(sim.ledger.smoothing_to_ledger, 0.0);
-  EXPECT_EQ(sim.ledger.smoothing_to_ledger, sim.ledger.smoothing_dissipation);
+  EXPECT_GT(sim.ledger["smoothing_to_ledger"], 0.0);
+  EXPECT_EQ(sim.ledger["smoothing_to_ledger"], sim.ledger["smoothing_dissipation"]);
 }
 
 // No boundary acts: a pressurised blob expanding into empty space inside an outflow box.
@@ -114,7 +106,7 @@ radius = 0.2
   const auto start = conserved_sums(sim.particles, 1).back();
   testing::advance(sim, 40);
   const auto end = conserved_sums(sim.particles, 1).back();
-  ASSERT_EQ(sim.ledger.outflow_mass, 0.0);                    // nothing reached the sides
+  ASSERT_EQ(sim.ledger["outflow_mass"], 0.0);                 // nothing reached the sides
   EXPECT_GT(end.kinetic_energy, 1.2 * start.kinetic_energy);  // it did expand
   const double scale = start.mass * 0.3;
   EXPECT_LE(std::abs(end.momentum_x - start.momentum_x) / scale, 1e-13);
@@ -157,13 +149,13 @@ y_max = 0.0625
     Simulation sim(scene);
     seed_particles(sim);
     const auto start = conserved_sums(sim.particles, 1).back();
+    const Baseline base = baseline_of(sim);
     testing::advance(sim, 150);
-    const auto end = conserved_sums(sim.particles, 1).back();
-    const double work = sim.ledger.boundary_work;
+    const double work = sim.ledger["boundary_work"];
     EXPECT_GT(work, 0.05 * start.total_energy()) << mode;  // the piston did work
-    const double drift = std::abs(end.total_energy() - start.total_energy() - work) / start.total_energy();
+    const double drift = std::abs(testing::balance_now(sim, base).energy_imbalance) / start.total_energy();
     EXPECT_LE(drift, 1e-12) << mode;
-    if (mode == "reprojected") EXPECT_EQ(sim.ledger.transfer_mismatch, 0.0);
+    if (mode == "reprojected") EXPECT_EQ(sim.ledger["transfer_mismatch"], 0.0);
     std::cout << "[ measured ] piston, half step " << mode << ": work / E0 " << work / start.total_energy()
               << ", energy drift " << drift << "\n";
   }

@@ -34,14 +34,17 @@ std::string gravity_box(const std::string& geometry, double g, const std::string
 
 struct Totals {
   ConservedSums start, end;
+  Balance balance;
 };
 
 Totals run_steps(Simulation& sim, int steps) {
   seed_particles(sim);
   Totals t;
   t.start = conserved_sums(sim.particles, 1).back();
+  const Baseline base = baseline_of(sim);
   testing::advance(sim, steps);
   t.end = conserved_sums(sim.particles, 1).back();
+  t.balance = testing::balance_now(sim, base);
   return t;
 }
 
@@ -53,19 +56,19 @@ TEST_P(GravityBox, LedgerClosesAndMomentumChangesOnlyByWeightAndWalls) {
   const auto t = run_steps(sim, 1000);
   const auto& l = sim.ledger;
   // The gas falls: gravity did positive work, which went into kinetic and internal energy.
-  EXPECT_GT(l.body_force_work, 1e-5 * t.start.total_energy());  // measured 4.8e-5 (planar)
-  const double balance = t.end.total_energy() - t.start.total_energy() - l.boundary_work - l.body_force_work;
-  EXPECT_LE(std::abs(balance) / t.start.total_energy(), 1e-12) << "body work " << l.body_force_work;
-  EXPECT_LE(std::abs(l.boundary_work) / t.start.total_energy(), 1e-13);  // fixed walls do no work
+  EXPECT_GT(l["body_force_work"], 1e-5 * t.start.total_energy());  // measured 4.8e-5 (planar)
+  EXPECT_LE(std::abs(t.balance.energy_imbalance) / t.start.total_energy(), 1e-12)
+      << "body work " << l["body_force_work"];
+  EXPECT_LE(std::abs(l["boundary_work"]) / t.start.total_energy(), 1e-13);  // fixed walls do no work
   // The impulse of gravity is the weight times the time (partition of unity), to round-off.
   const double weight_impulse = -0.05 * t.start.mass * sim.time;
   const bool axi = GetParam() == "axisymmetric";
-  EXPECT_NEAR((axi ? l.body_force_impulse_x : l.body_force_impulse_y) / weight_impulse, 1.0, 1e-12);
+  EXPECT_NEAR((axi ? l["body_force_impulse_x"] : l["body_force_impulse_y"]) / weight_impulse, 1.0, 1e-12);
   // Along gravity momentum changes by the weight's and the walls' impulses only.
   const double p_change = axi ? t.end.momentum_x - t.start.momentum_x : t.end.momentum_y - t.start.momentum_y;
-  const double reaction = axi ? l.boundary_impulse_x : l.boundary_impulse_y;
-  const double body = axi ? l.body_force_impulse_x : l.body_force_impulse_y;
-  EXPECT_LE(std::abs(p_change - reaction - body), 1e-12 * (std::abs(weight_impulse) + l.boundary_impulse_magnitude));
+  const double reaction = axi ? l["boundary_impulse_x"] : l["boundary_impulse_y"];
+  const double body = axi ? l["body_force_impulse_x"] : l["body_force_impulse_y"];
+  EXPECT_LE(std::abs(p_change - reaction - body), 1e-12 * (std::abs(weight_impulse) + l["boundary_impulse_magnitude"]));
 }
 
 TEST_P(GravityBox, SettlesToTheHydrostaticGradient) {

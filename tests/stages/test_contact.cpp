@@ -76,41 +76,31 @@ TEST_P(ContactBox, ConservesMomentumAndEnergyAndActs) {
   seed_particles(sim);
   ASSERT_EQ(sim.grid.fields(), 2);
   const auto start = conserved_sums(sim.particles, 1).back();
-  double force_impulse = 0;
-  locate_particles(sim);
-  project_to_grid(sim);
-  pressure_at_n(sim);
-  choose_time_step(sim);
+  const Baseline base = baseline_of(sim);
+  testing::ForceImpulse force_impulse;
   long contact_steps = 0;
-  for (int k = 0; k < 600; ++k) {
-    sim.dt = sim.dt_stable;
-    for (const auto& stage : sim.plan) stage.run(sim);
-    for (std::size_t i = 0; i < sim.grid.node_count(); ++i)
-      force_impulse += sim.dt * std::hypot(sim.grid.force_x[i], sim.grid.force_y[i]);
-    contact_steps += sim.contact_nodes > 0;
-    sim.time += sim.dt;
-    ++sim.step;
-  }
+  testing::advance(sim, 600, [&](const Simulation& s, const Stage& stage) {
+    force_impulse(s, stage);
+    if (stage.name == "resolve_contact") contact_steps += s.contact_nodes > 0;
+  });
   const auto end = conserved_sums(sim.particles, 1).back();
   const auto& l = sim.ledger;
   EXPECT_GT(contact_steps, 300);
-  EXPECT_LT(l.contact_work, -1e-6 * start.total_energy());  // an inelastic impact: it took energy
+  EXPECT_LT(l["contact_work"], -1e-6 * start.total_energy());  // an inelastic impact: it took energy
   if (sim.settings.contact_heat_to_internal)
-    EXPECT_NEAR(l.contact_heat, -l.contact_work, 1e-12 * start.total_energy());  // all of it returned
-  else EXPECT_EQ(l.contact_heat, 0.0);
+    EXPECT_NEAR(l["contact_heat"], -l["contact_work"], 1e-12 * start.total_energy());  // all of it returned
+  else EXPECT_EQ(l["contact_heat"], 0.0);
   EXPECT_EQ(end.mass, start.mass);
-  const double ledger =
-      l.boundary_work - l.smoothing_to_ledger + l.energy_floor_added + l.contact_work + l.contact_heat;
-  const double drift = std::abs(end.total_energy() - start.total_energy() - ledger) / start.total_energy();
+  const double drift = std::abs(testing::balance_now(sim, base).energy_imbalance) / start.total_energy();
   EXPECT_LE(drift, 1e-12);
-  const double scale = force_impulse + l.boundary_impulse_magnitude;
-  EXPECT_LE(std::abs(end.momentum_x - start.momentum_x - l.boundary_impulse_x) / scale, 1e-12);
+  const double scale = force_impulse.total + l["boundary_impulse_magnitude"];
+  EXPECT_LE(std::abs(balance_residual(end.momentum_x, start.momentum_x, l, Budget::MomentumX)) / scale, 1e-12);
   if (v.geometry == "planar")
-    EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - l.boundary_impulse_y) / scale, 1e-12);
+    EXPECT_LE(std::abs(balance_residual(end.momentum_y, start.momentum_y, l, Budget::MomentumY)) / scale, 1e-12);
   std::string label = v.contact;
   std::replace(label.begin(), label.end(), '\n', ' ');
   std::cout << "[ measured ] " << v.geometry << " " << label << ": energy drift " << drift << ", contact work / E0 "
-            << l.contact_work / start.total_energy() << ", contact steps " << contact_steps << "\n";
+            << l["contact_work"] / start.total_energy() << ", contact steps " << contact_steps << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(

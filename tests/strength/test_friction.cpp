@@ -61,47 +61,36 @@ Outcome run(double mu, int steps, const std::vector<std::string>& overrides = {}
   Simulation sim(scene);
   seed_particles(sim);
   const auto start = conserved_sums(sim.particles, 1).back();
+  const Baseline base = baseline_of(sim);
   Outcome o{};
-  locate_particles(sim);
-  project_to_grid(sim);
-  pressure_at_n(sim);
-  choose_time_step(sim);
   const Grid& g = sim.grid;
-  for (int k = 0; k < steps; ++k) {
-    sim.dt = sim.dt_stable;
-    for (const auto& stage : sim.plan) {
-      stage.run(sim);
-      if (stage.name != "advance_nodes") continue;
-      // The wall nodes (on or behind y = 0): J_n = -dt f_y (their dv_y is 0), J_t = m dv_x - dt f_x.
-      for (int j = -Grid::kGhost; j <= 0; ++j)
-        for (int i = 0; i <= g.cells_x(); ++i) {
-          const std::size_t n = g.index(i, j);
-          if (!(g.mass[n] > 0.0)) continue;
-          const double jn = -sim.dt * g.force_y[n], jt = g.mass[n] * g.delta_x[n] - sim.dt * g.force_x[n];
-          const double tol = 1e-12 * (std::abs(jn) + std::abs(sim.dt * g.force_x[n])) + 1e-30;
-          o.sum_jt += jt;
-          if (jn > 0.0) o.sum_jn_pushing += jn;
-          if (std::abs(jt) > mu * std::max(jn, 0.0) + tol) ++o.violations;
-          // Friction never drives the slip: after it, the slip keeps its sign or is stopped.
-          const double slip_after = g.velocity_x[n] + g.delta_x[n];
-          if (std::abs(jt) > tol && jt * slip_after > 0.0) ++o.violations;
-          if (jn > 0.0 && mu > 0.0) (std::abs(jt) >= mu * jn - tol ? o.sliding_nodes : o.sticking_nodes) += 1;
-        }
-    }
-    sim.time += sim.dt;
-    ++sim.step;
-  }
+  testing::advance(sim, steps, [&](const Simulation&, const Stage& stage) {
+    if (stage.name != "advance_nodes") return;
+    // The wall nodes (on or behind y = 0): J_n = -dt f_y (their dv_y is 0), J_t = m dv_x - dt f_x.
+    for (int j = -Grid::kGhost; j <= 0; ++j)
+      for (int i = 0; i <= g.cells_x(); ++i) {
+        const std::size_t n = g.index(i, j);
+        if (!(g.mass[n] > 0.0)) continue;
+        const double jn = -sim.dt * g.force_y[n], jt = g.mass[n] * g.delta_x[n] - sim.dt * g.force_x[n];
+        const double tol = 1e-12 * (std::abs(jn) + std::abs(sim.dt * g.force_x[n])) + 1e-30;
+        o.sum_jt += jt;
+        if (jn > 0.0) o.sum_jn_pushing += jn;
+        if (std::abs(jt) > mu * std::max(jn, 0.0) + tol) ++o.violations;
+        // Friction never drives the slip: after it, the slip keeps its sign or is stopped.
+        const double slip_after = g.velocity_x[n] + g.delta_x[n];
+        if (std::abs(jt) > tol && jt * slip_after > 0.0) ++o.violations;
+        if (jn > 0.0 && mu > 0.0) (std::abs(jt) >= mu * jn - tol ? o.sliding_nodes : o.sticking_nodes) += 1;
+      }
+  });
   const auto end = conserved_sums(sim.particles, 1).back();
   const auto& l = sim.ledger;
   o.kinetic0 = start.kinetic_energy;
-  o.energy_drift =
-      (end.total_energy() - start.total_energy() - l.boundary_work + l.smoothing_to_ledger - l.energy_floor_added) /
-      start.total_energy();
-  o.friction_work = l.friction_work;
-  o.boundary_work = l.boundary_work;
+  o.energy_drift = testing::balance_now(sim, base).energy_imbalance / start.total_energy();
+  o.friction_work = l["friction_work"];
+  o.boundary_work = l["boundary_work"];
   o.momentum_x_change = end.momentum_x - start.momentum_x;
-  o.impulse_x = l.boundary_impulse_x;
-  o.impulse_scale = l.boundary_impulse_magnitude;
+  o.impulse_x = l["boundary_impulse_x"];
+  o.impulse_scale = l["boundary_impulse_magnitude"];
   return o;
 }
 

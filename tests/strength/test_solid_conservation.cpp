@@ -93,19 +93,9 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   Simulation sim(scene);
   seed_particles(sim);
   const auto start = conserved_sums(sim.particles, 3).back();
-  double force_impulse = 0;
-  locate_particles(sim);
-  project_to_grid(sim);
-  pressure_at_n(sim);
-  choose_time_step(sim);
-  for (int k = 0; k < 1000; ++k) {
-    sim.dt = sim.dt_stable;
-    for (const auto& stage : sim.plan) stage.run(sim);
-    for (std::size_t i = 0; i < sim.grid.node_count(); ++i)
-      force_impulse += sim.dt * std::hypot(sim.grid.force_x[i], sim.grid.force_y[i]);
-    sim.time += sim.dt;
-    ++sim.step;
-  }
+  const Baseline base = baseline_of(sim);
+  testing::ForceImpulse force_impulse;
+  testing::advance(sim, 1000, force_impulse);
   const auto end = conserved_sums(sim.particles, 3).back();
   const auto& ps = sim.particles;
 
@@ -120,17 +110,17 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   EXPECT_GT(copper_eps, 0.01);
 
   EXPECT_EQ(end.mass, start.mass);
-  const double ledger = sim.ledger.boundary_work - sim.ledger.smoothing_to_ledger + sim.ledger.energy_floor_added;
-  const double drift = std::abs(end.total_energy() - start.total_energy() - ledger) / start.total_energy();
+  const double drift = std::abs(testing::balance_now(sim, base).energy_imbalance) / start.total_energy();
   EXPECT_LE(drift, 1e-12);
   std::cout << "[ measured ] " << v.geometry << (v.gas ? " +gas" : "") << ": energy drift " << drift << ", floors "
-            << sim.ledger.energy_floor_count << ", max plastic strain steel " << steel_eps << " copper " << copper_eps
-            << "\n";
-  EXPECT_LE(std::abs(sim.ledger.boundary_work) / start.total_energy(), 1e-13);  // fixed walls: no work
-  const double scale = force_impulse + sim.ledger.boundary_impulse_magnitude;
-  EXPECT_LE(std::abs(end.momentum_x - start.momentum_x - sim.ledger.boundary_impulse_x) / scale, 1e-12);
+            << sim.ledger["energy_floor_count"] << ", max plastic strain steel " << steel_eps << " copper "
+            << copper_eps << "\n";
+  EXPECT_LE(std::abs(sim.ledger["boundary_work"]) / start.total_energy(), 1e-13);  // fixed walls: no work
+  const auto& l = sim.ledger;
+  const double scale = force_impulse.total + l["boundary_impulse_magnitude"];
+  EXPECT_LE(std::abs(balance_residual(end.momentum_x, start.momentum_x, l, Budget::MomentumX)) / scale, 1e-12);
   if (v.geometry == "planar")
-    EXPECT_LE(std::abs(end.momentum_y - start.momentum_y - sim.ledger.boundary_impulse_y) / scale, 1e-12);
+    EXPECT_LE(std::abs(balance_residual(end.momentum_y, start.momentum_y, l, Budget::MomentumY)) / scale, 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, SolidBox,

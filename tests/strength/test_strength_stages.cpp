@@ -52,9 +52,11 @@ std::vector<std::string> names(const Simulation& sim) {
 TEST(StrengthPlan, SolidSceneGetsTheStrengthStagesAndFieldsGasSceneNone) {
   const auto solid_scene = testing::scene_from_text(solid_box("planar"));
   Simulation solid(solid_scene);
-  const std::vector<std::string> expected{"locate_particles",          "project_to_grid",   "predict_half_step",
+  const std::vector<std::string> expected{"locate_particles",          "project_to_grid",   "pressure_at_n",
+                                          "predict_density_energy",    "predict_deviator",  "pressure_at_half_step",
                                           "node_forces_with_deviator", "advance_nodes",     "update_deviator",
-                                          "update_particles",          "equation_of_state", "choose_time_step"};
+                                          "update_particles",          "equation_of_state", "strength_state",
+                                          "choose_time_step",          "strength_time_step"};
   EXPECT_EQ(names(solid), expected);
   seed_particles(solid);
   EXPECT_TRUE(solid.particles.has_strength);
@@ -144,7 +146,7 @@ TEST(StrengthStages, TimeStepSeesTheLongitudinalElasticSpeed) {
   locate_particles(sim);
   project_to_grid(sim);
   pressure_at_n(sim);
-  choose_time_step(sim);
+  limit_time_step(sim);  // choose_time_step, then the solids' elastic-wave limit
   const double g = sim.materials[0].strength->shear_modulus0();
   const double c_l = std::sqrt(0.467 * 0.467 + 4.0 / 3.0 * g / 7.85);
   EXPECT_NEAR(sim.dt_stable, 0.4 * 0.0625 / c_l, 1e-15);

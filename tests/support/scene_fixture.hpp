@@ -2,11 +2,13 @@
 // Test support: scenes from inline TOML text, and stepping a Simulation without output.
 #include <unistd.h>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "scene/scene.hpp"
+#include "sim/balance.hpp"
 #include "sim/simulation.hpp"
 #include "stages/stages.hpp"
 
@@ -26,18 +28,39 @@ inline scene::Scene scene_from_text(const std::string& text, const std::vector<s
   return scene::load_scene(write_scene_file(text), overrides);
 }
 
-/// Take `steps` steps of the plan at the stability limit.
-inline void advance(Simulation& sim, int steps) {
-  locate_particles(sim);  // as the driver does: the first limit sees the initial divergence
-  project_to_grid(sim);
-  pressure_at_n(sim);
-  choose_time_step(sim);
+/// Take `steps` steps of the plan at the stability limit, as the driver does (the first limit
+/// sees the initial divergence); probe(sim, stage) runs after every stage.
+template <class Probe>
+void advance(Simulation& sim, int steps, Probe&& probe) {
+  prepare_first_step(sim);
   for (int k = 0; k < steps; ++k) {
     sim.dt = sim.dt_stable;
-    for (const auto& stage : sim.plan) stage.run(sim);
+    for (const auto& stage : sim.plan) {
+      stage.run(sim);
+      probe(sim, stage);
+    }
     sim.time += sim.dt;
     ++sim.step;
   }
+}
+inline void advance(Simulation& sim, int steps) {
+  advance(sim, steps, [](const Simulation&, const Stage&) {});
+}
+
+/// A probe for advance: sum over steps of dt |f_i| after the node forces (the round-off scale
+/// of a momentum balance, whose sums of large node forces and wall reactions cancel).
+struct ForceImpulse {
+  double total = 0;
+  void operator()(const Simulation& sim, const Stage& stage) {
+    if (stage.name != "advance_nodes") return;
+    for (std::size_t i = 0; i < sim.grid.node_count(); ++i)
+      total += sim.dt * std::hypot(sim.grid.force_x[i], sim.grid.force_y[i]);
+  }
+};
+
+/// The driver's balances (sim/balance.hpp) of the present state against `base`.
+inline Balance balance_now(const Simulation& sim, const Baseline& base) {
+  return balance(conserved_sums(sim.particles, static_cast<int>(sim.materials.size())).back(), sim.ledger, base);
 }
 
 /// A closed box of walls with a dense moving disc in a light gas (the collision exercises

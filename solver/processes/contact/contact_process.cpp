@@ -1,0 +1,113 @@
+// The contact process: settings from [contact], one velocity field per body, its stages and
+// ledger terms, and the dataset that says which body each particle moves with.
+#include "processes/contact/contact_process.hpp"
+
+#include "scene/scene.hpp"
+#include "sim/simulation.hpp"
+#include "stages/parallel.hpp"
+#include "stages/stencil.hpp"
+
+namespace inchm {
+namespace {
+
+class ContactProcess final : public Process {
+ public:
+  explicit ContactProcess(Simulation& sim) {
+    const auto& scene = sim.scene();
+    const auto& block = *scene.contact;
+    auto& s = sim.settings;
+    s.contact = true;
+    s.contact_friction = block.real("friction");
+    s.contact_gap_check = block.flag("gap_check");
+    s.contact_gap_tolerance = block.real("gap_tolerance");
+    s.contact_heat_to_internal = block.text("heat") == "internal";
+    // One velocity field (a layer of every node array) per body.
+    sim.grid = Grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y,
+                    static_cast<int>(scene.bodies.size()));
+    sim.particles.has_fields = true;
+  }
+
+  std::vector<PlacedStage> stages(const Simulation& sim) override {
+    std::vector<PlacedStage> out{
+        {{"project_mass_gradient",
+          "each body's mass gradient sum_p m_p grad S_ip (its interface normal)",
+          &project_mass_gradient,
+          {{"shape", "particles.mass"}, {"grid.mass_gradient"}, {}}},
+         {Placement::Where::After, {"project_to_grid"}}},
+        {{"resolve_contact",
+          std::string(sim.settings.contact_gap_check ? "bodies whose particle domains touch at a node (gap check): "
+                                                     : "bodies sharing a node: ") +
+              "approaching normal velocities equalised along the mass-gradient normal "
+              "(momentum-conserving), Coulomb friction; bodies separate freely",
+          &resolve_contact,
+          {{"shape", "particles.position", "particles.domain", "particles.velocity_field", "grid.mass",
+            "grid.mass_gradient", "grid.velocity_n", "grid.force", "grid.half_velocity", "grid.velocity_delta",
+            "grid.held"},
+           {"grid.half_velocity", "grid.velocity_delta", "grid.contact"},
+           {}}},
+         {Placement::Where::After, {"advance_nodes"}}},
+    };
+    if (sim.settings.contact_heat_to_internal)
+      out.push_back({{"contact_heating",
+                      "the kinetic energy the contact removed, into the particles' internal energy",
+                      &contact_heating,
+                      {{"shape", "grid.contact", "particles.mass", "particles.energy"}, {"particles.energy"}, {}}},
+                     {Placement::Where::After, {"update_particles"}}});
+    return out;
+  }
+
+  std::vector<std::string> carried() const override { return {"particles.velocity_field"}; }
+
+  void seeded(Simulation& sim, const std::vector<std::int32_t>& body_of) const override {
+    sim.particles.field = body_of;  // each body its own velocity field
+  }
+
+  void write_fields(const Simulation& sim, SnapshotFields& out) const override {
+    const auto& ps = sim.particles;
+    out.ints.push_back({"velocity_field", ps.field.data(), ps.size()});
+  }
+
+  void read_fields(Simulation& sim, const DumpReader& dump) const override {
+    // Which body's velocity field each particle moves on: a dump must say (it cannot be
+    // recovered from the particles).
+    const auto* field = dump.ints("velocity_field");
+    if (!field) dump.fail("dump has no dataset 'velocity_field' (the scene has [contact]: each particle's body)");
+    for (auto f : *field)
+      if (f < 0 || f >= sim.grid.fields())
+        dump.fail("dump's velocity_field refers to body " + std::to_string(f) + " but the scene has " +
+                  std::to_string(sim.grid.fields()));
+    sim.particles.field = *field;
+  }
+};
+
+}  // namespace
+
+void project_mass_gradient(Simulation& sim) {
+  const auto& ps = sim.particles;
+  Grid& g = sim.grid;
+  scatter_to_nodes<2>(ps.size(), g.node_count(), {g.mass_gradient_x.data(), g.mass_gradient_y.data()},
+                      sim.scatter_buffer, [&](std::size_t p, std::array<double*, 2>& out) {
+                        const double m = ps.mass[p];
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy) {
+                          out[0][i] += m * dx;
+                          out[1][i] += m * dy;
+                        });
+                      });
+}
+
+ProcessSpec contact_process() {
+  return {"contact",
+          "[contact]: one velocity field per body; approaching bodies meet, separate freely (M6)",
+          {{"contact_work", "g cm^2/us^2",
+            "kinetic energy the contact corrections added to the grid (< 0: removed); in the balance with heat = "
+            "\"internal\" it is cancelled by contact_heat",
+            Budget::Energy, +1, false, "contact"},
+           {"contact_heat", "g cm^2/us^2", "internal energy given to particles by the contact", Budget::Energy, +1,
+            false, "contact"},
+           {"contact_impulse_residual", "g cm/us", "|sum of the contact's momentum changes| (round-off scale)",
+            Budget::None, 0, false, "contact"}},
+          [](const scene::Scene& s) { return s.contact.has_value(); },
+          [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ContactProcess>(sim); }};
+}
+
+}  // namespace inchm

@@ -1,0 +1,20 @@
+#pragma once
+/// @file contact_process.hpp
+/// @brief Contact between bodies (M6): scene block [contact]; every body moves on its own
+/// velocity field (a layer of the node arrays, grid/grid.hpp); stages project_mass_gradient
+/// (after project_to_grid), resolve_contact (after advance_nodes) and, with heat = "internal",
+/// contact_heating (after update_particles); ledger terms contact_work, contact_heat,
+/// contact_impulse_residual; dataset velocity_field (the body each particle moves with).
+
+#include "processes/process.hpp"
+
+namespace inchm {
+
+ProcessSpec contact_process();
+
+/// Contact's stages (stages/contact.cpp).
+void project_mass_gradient(Simulation& sim);  ///< sum_p m_p grad S_ip per field: the bodies' interface normals
+void resolve_contact(Simulation& sim);        ///< approaching normal velocities equalised, friction
+void contact_heating(Simulation& sim);        ///< the contact's kinetic-energy loss into the particles' E
+
+}  // namespace inchm

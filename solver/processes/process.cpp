@@ -1,0 +1,46 @@
+#include "processes/process.hpp"
+
+#include "core/errors.hpp"
+
+namespace inchm {
+
+void SnapshotFields::add_interleaved(const std::string& name, const std::vector<const std::vector<double>*>& arrays,
+                                     const std::string& unit) {
+  const std::size_t n = arrays.front()->size(), c = arrays.size();
+  auto& out = keep.emplace_back(n * c);
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t k = 0; k < c; ++k) out[c * p + k] = (*arrays[k])[p];
+  reals.push_back({name, out.data(), n, static_cast<int>(c), unit});
+}
+
+bool DumpReader::has(const std::string& name) const {
+  return snap_.real_fields.count(name) > 0 || snap_.int_fields.count(name) > 0;
+}
+
+const std::vector<double>& DumpReader::reals(const std::string& name, int components) const {
+  const auto it = snap_.real_fields.find(name);
+  if (it == snap_.real_fields.end()) fail("dump has no dataset '" + name + "'");
+  if (snap_.components.at(name) != components)
+    fail("dataset '" + name + "' has " + std::to_string(snap_.components.at(name)) + " components, expected " +
+         std::to_string(components));
+  return it->second;
+}
+
+void DumpReader::split(const std::string& name, const std::vector<std::vector<double>*>& arrays) const {
+  const std::size_t c = arrays.size();
+  const auto& data = reals(name, static_cast<int>(c));
+  const std::size_t n = data.size() / c;
+  for (std::size_t k = 0; k < c; ++k) {
+    arrays[k]->resize(n);
+    for (std::size_t p = 0; p < n; ++p) (*arrays[k])[p] = data[c * p + k];
+  }
+}
+
+const std::vector<std::int32_t>* DumpReader::ints(const std::string& name) const {
+  const auto it = snap_.int_fields.find(name);
+  return it == snap_.int_fields.end() ? nullptr : &it->second;
+}
+
+void DumpReader::fail(const std::string& what) const { throw InputError(SourceLocation{file_, 0, 0}, what); }
+
+}  // namespace inchm

@@ -1,0 +1,21 @@
+// The processes of the solver. Adding one: its folder under solver/processes/ and one line here
+// (docs/processes.md). The order is the order in which their stages are placed (a later
+// process's stage placed before the same anchor lands closer to it) and in which their ledger
+// terms and snapshot datasets are listed.
+#include "processes/body_force/body_force_process.hpp"
+#include "processes/contact/contact_process.hpp"
+#include "processes/process.hpp"
+#include "processes/reprojection/reprojection_process.hpp"
+#include "processes/shock_smoothing/shock_smoothing_process.hpp"
+#include "processes/strength/strength_process.hpp"
+
+namespace inchm {
+
+const ProcessRegistry& process_registry() {
+  static const ProcessRegistry registry{
+      body_force_process(), contact_process(), reprojection_process(), strength_process(), shock_smoothing_process(),
+  };
+  return registry;
+}
+
+}  // namespace inchm

@@ -1,0 +1,12 @@
+#pragma once
+/// @file reprojection_process.hpp
+/// @brief The re-projected half-step velocity (numerics.half_step_velocity = "reprojected"):
+/// stage reproject_half_step after advance_nodes (and after resolve_contact with contact).
+
+#include "processes/process.hpp"
+
+namespace inchm {
+
+ProcessSpec reprojection_process();
+
+}  // namespace inchm

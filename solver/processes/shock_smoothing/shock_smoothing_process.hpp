@@ -1,0 +1,12 @@
+#pragma once
+/// @file shock_smoothing_process.hpp
+/// @brief M5 velocity smoothing in shocks (numerics.flip_in_shocks < 1 with a viscosity): stage
+/// smooth_velocity_in_shocks after update_particles (after contact_heating with contact).
+
+#include "processes/process.hpp"
+
+namespace inchm {
+
+ProcessSpec shock_smoothing_process();
+
+}  // namespace inchm

@@ -1,0 +1,109 @@
+#include "sim/output_folder.hpp"
+
+#include "inchm_revision.hpp"
+#include "io/snapshot.hpp"
+#include "sim/simulation.hpp"
+
+namespace inchm {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The particle datasets every run writes; `keep` holds the interleaved copies.
+void core_fields(const ParticleStore& ps, SnapshotFields& out) {
+  const std::size_t n = ps.size();
+  out.add_interleaved("position", {&ps.x, &ps.y}, "cm");
+  out.add_interleaved("velocity", {&ps.u, &ps.w}, "cm/us");
+  out.reals.push_back({"density", ps.density.data(), n, 1, "g/cm^3"});
+  out.reals.push_back({"pressure", ps.pressure.data(), n, 1, "100 GPa"});
+  out.reals.push_back({"specific_internal_energy", ps.energy.data(), n, 1, "cm^2/us^2"});
+  out.reals.push_back({"sound_speed", ps.sound_speed.data(), n, 1, "cm/us"});
+  out.reals.push_back({"mass", ps.mass.data(), n, 1, "g"});
+  out.reals.push_back({"volume", ps.volume.data(), n, 1, "cm^3"});
+  out.add_interleaved("domain_half_width", {&ps.half_x, &ps.half_y}, "cm");
+  out.reals.push_back({"velocity_divergence", ps.div_n.data(), n, 1, "1/us"});
+  out.ints.push_back({"material", ps.material.data(), n});
+  out.ints.push_back({"id", ps.id.data(), n});
+}
+
+/// Snapshot attributes: the step, every ledger term, the baseline and the pistons (a restart
+/// reads them all back: sim/restore.cpp).
+io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base) {
+  io::SnapshotAttributes attr;
+  attr.time = sim.time;
+  attr.step = sim.step;
+  attr.revision = INCHM_GIT_REVISION;
+  attr.numbers["dt"] = sim.dt;
+  const auto& l = sim.ledger;
+  for (std::size_t k = 0; k < l.terms().size(); ++k) attr.numbers["ledger_" + l.terms()[k].name] = l.values()[k];
+  attr.numbers["initial_mass"] = base.mass;
+  attr.numbers["initial_momentum_x"] = base.momentum_x;
+  attr.numbers["initial_momentum_y"] = base.momentum_y;
+  attr.numbers["initial_total_energy"] = base.energy;
+  attr.numbers["momentum_scale"] = base.momentum_scale;
+  const char* sides[4] = {"x_min", "x_max", "y_min", "y_max"};
+  for (int s = 0; s < 4; ++s) attr.numbers[std::string("piston_offset_") + sides[s]] = sim.piston_offset[s];
+  std::string names;
+  for (const auto& m : sim.materials) names += (names.empty() ? "" : ",") + m.name;
+  attr.strings = {{"materials", names}, {"geometry", sim.geometry.name()}};
+  return attr;
+}
+
+}  // namespace
+
+OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim) : dir_(dir), sim_(sim) {
+  fs::create_directories(dir_ / "fields");
+  for (const char* f : {"summary.json", "history.csv", "materials.csv", "fields.xdmf", "effective_scene.toml"})
+    fs::remove(dir_ / f);
+  for (const auto& e : fs::directory_iterator(dir_ / "fields"))
+    if (e.path().extension() == ".h5" || e.path().extension() == ".tmp") fs::remove(e.path());
+  history_.open(dir_ / "history.csv");
+  history_ << "step,time,dt,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,total_energy,energy_imbalance,"
+              "particles";
+  for (const auto& t : sim_.ledger.terms()) history_ << ',' << t.name;
+  history_ << '\n';
+  history_.precision(17);
+  materials_.open(dir_ / "materials.csv");
+  materials_ << "step,time,material,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,x_min,x_max,y_min,"
+                "y_max,particles\n";
+  materials_.precision(17);
+}
+
+void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Balance& bal) {
+  const auto& t = sums.back();
+  history_ << sim_.step << ',' << sim_.time << ',' << sim_.dt << ',' << t.mass << ',' << t.momentum_x << ','
+           << t.momentum_y << ',' << t.kinetic_energy << ',' << t.internal_energy << ',' << t.total_energy() << ','
+           << bal.energy_imbalance << ',' << t.particles;
+  const auto& l = sim_.ledger;
+  for (std::size_t k = 0; k < l.terms().size(); ++k) {
+    if (l.terms()[k].count) history_ << ',' << static_cast<long>(l.values()[k]);
+    else history_ << ',' << l.values()[k];
+  }
+  history_ << '\n';
+  for (std::size_t m = 0; m + 1 < sums.size(); ++m) {
+    const auto& s = sums[m];
+    materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ','
+               << s.momentum_x << ',' << s.momentum_y << ',' << s.kinetic_energy << ',' << s.internal_energy << ','
+               << s.x_lo << ',' << s.x_hi << ',' << s.y_lo << ',' << s.y_hi << ',' << s.particles << '\n';
+  }
+  history_.flush();
+  materials_.flush();
+}
+
+void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
+  SnapshotFields fields;
+  core_fields(sim_.particles, fields);
+  for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
+  const std::string file = stem + ".h5";
+  io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base), fields.reals, fields.ints);
+  io::XdmfEntry entry{"fields/" + file, sim_.time, sim_.particles.size(), {}, {}};
+  for (const auto& f : fields.reals)
+    if (f.name != "position") entry.fields.emplace_back(f.name, f.components);
+  for (const auto& f : fields.ints) entry.int_fields.push_back(f.name);
+  if (stem.rfind("failure", 0) != 0) {
+    xdmf_.push_back(entry);
+    io::write_xdmf(dir_ / "fields.xdmf", xdmf_);
+  }
+}
+
+}  // namespace inchm

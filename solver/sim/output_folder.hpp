@@ -1,0 +1,40 @@
+#pragma once
+/// @file output_folder.hpp
+/// @brief The run's output folder as it grows: history.csv and materials.csv rows, snapshots
+/// (fields/*.h5, indexed by fields.xdmf). README "Output folder" documents the files.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "io/xdmf.hpp"
+#include "sim/balance.hpp"
+#include "sim/diagnostics.hpp"
+
+namespace inchm {
+
+class Simulation;
+
+class OutputFolder {
+ public:
+  /// Creates the folder and removes a previous run's files (they must not pass for this run's).
+  OutputFolder(const std::filesystem::path& dir, const Simulation& sim);
+
+  /// One history.csv row (whole problem: the sums, the balance, every ledger term) and one
+  /// materials.csv row per material. `sums`: per material, then the whole problem.
+  void history_row(const std::vector<ConservedSums>& sums, const Balance& balance);
+  /// fields/<stem>.h5: the core datasets, each process's, the ledger and the baseline; listed
+  /// in fields.xdmf unless it is a failure dump.
+  void snapshot(const std::string& stem, const Baseline& base);
+
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  const Simulation& sim_;
+  std::ofstream history_, materials_;
+  std::vector<io::XdmfEntry> xdmf_;
+};
+
+}  // namespace inchm

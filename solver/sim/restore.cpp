@@ -1,0 +1,84 @@
+#include "sim/restore.hpp"
+
+#include <algorithm>
+
+#include "io/snapshot.hpp"
+#include "processes/process.hpp"
+#include "sim/simulation.hpp"
+
+namespace inchm {
+namespace {
+
+/// The core particle state, checked: positive mass, volume, density and domain; known materials.
+void restore_particles(Simulation& sim, const io::Snapshot& snap, const DumpReader& dump) {
+  auto& ps = sim.particles;
+  const std::size_t n = dump.reals("position", 2).size() / 2;
+  ps.resize(n);
+  dump.split("position", {&ps.x, &ps.y});
+  dump.split("velocity", {&ps.u, &ps.w});
+  dump.split("domain_half_width", {&ps.half_x, &ps.half_y});
+  for (auto [name, target] : {std::pair{"density", &ps.density}, std::pair{"specific_internal_energy", &ps.energy},
+                              std::pair{"mass", &ps.mass}, std::pair{"volume", &ps.volume}})
+    *target = dump.reals(name, 1);
+  // The last step's divergence enters the next time-step limit (viscous signal speed); a
+  // restart needs it to continue bit for bit. An initial state may omit it (zero).
+  if (dump.has("velocity_divergence")) ps.div_n = dump.reals("velocity_divergence", 1);
+  else if (dump.restart()) dump.fail("restart dump has no dataset 'velocity_divergence'");
+  for (auto [name, target] : {std::pair{"material", &ps.material}, std::pair{"id", &ps.id}}) {
+    if (const auto* values = dump.ints(name)) *target = *values;
+    else if (std::string(name) == "id" && !dump.restart())
+      for (std::size_t p = 0; p < n; ++p) ps.id[p] = static_cast<std::int32_t>(p);
+    else dump.fail(std::string("dump has no dataset '") + name + "'");
+  }
+  for (std::size_t p = 0; p < n; ++p)
+    if (!(ps.mass[p] > 0 && ps.volume[p] > 0 && ps.density[p] > 0 && ps.half_x[p] > 0 && ps.half_y[p] > 0))
+      dump.fail("particle " + std::to_string(p) + " has a non-positive mass, volume, density or domain");
+  for (auto m : ps.material)
+    if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
+      dump.fail("dump refers to material " + std::to_string(m) + " but the scene has " +
+                std::to_string(sim.materials.size()));
+  (void)snap;
+}
+
+/// A restart's step, ledger, baseline and pistons. Every term of the core and of the scene's
+/// processes must be there; terms of processes the scene does not run may be absent.
+void restore_run_state(Simulation& sim, const io::Snapshot& snap, const DumpReader& dump, Baseline& base) {
+  const auto& num = snap.attributes.numbers;
+  auto number = [&](const std::string& key) {
+    const auto it = num.find(key);
+    if (it == num.end()) dump.fail("restart dump lacks attribute '" + key + "'");
+    return it->second;
+  };
+  sim.step = snap.attributes.step;
+  auto& l = sim.ledger;
+  for (std::size_t k = 0; k < l.terms().size(); ++k) {
+    const auto& t = l.terms()[k];
+    const bool on = t.owner.empty() || std::count(sim.process_names.begin(), sim.process_names.end(), t.owner) > 0;
+    const std::string key = "ledger_" + t.name;
+    if (on) l.values()[k] = number(key);
+    else if (num.count(key)) l.values()[k] = num.at(key);
+  }
+  base.mass = number("initial_mass");
+  base.momentum_x = number("initial_momentum_x");
+  base.momentum_y = number("initial_momentum_y");
+  base.energy = number("initial_total_energy");
+  base.momentum_scale = number("momentum_scale");
+  sim.piston_offset = {number("piston_offset_x_min"), number("piston_offset_x_max"), number("piston_offset_y_min"),
+                       number("piston_offset_y_max")};
+}
+
+}  // namespace
+
+void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
+  const io::Snapshot snap = io::read_snapshot(file);
+  const DumpReader dump(snap, file, restart);
+  restore_particles(sim, snap, dump);
+  for (const auto& p : sim.processes) p->read_fields(sim, dump);
+  sim.particles.resize(sim.particles.size());  // work arrays
+  sim.time = snap.attributes.time;
+  sim.index_materials();
+  sim.evaluate_eos();
+  if (restart) restore_run_state(sim, snap, dump, base);
+}
+
+}  // namespace inchm

@@ -1,0 +1,20 @@
+#pragma once
+/// @file restore.hpp
+/// @brief Starting a run from a dump: a restart (the whole state, ledger, baseline and pistons
+/// included, to continue bit for bit) or an initial state (only the particles, e.g. written by
+/// another program).
+
+#include <string>
+
+#include "sim/balance.hpp"
+
+namespace inchm {
+
+class Simulation;
+
+/// Read the particles (and each process's datasets) from `file`; with `restart` also the step,
+/// every ledger term, the baseline and the pistons. InputError naming the file and what is
+/// missing or wrong.
+void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart);
+
+}  // namespace inchm
