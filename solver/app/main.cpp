@@ -1,6 +1,6 @@
 // inchm: the command-line front end. Parse, build, run, map failures to exit codes.
 //   inchm run SCENE.toml [--out DIR] [--set key.path=value]... [--threads N] [--restart FILE] [--quiet]
-//   inchm check SCENE.toml [--set key.path=value]...
+//   inchm check SCENE.toml [--set key.path=value]... [--contracts]
 //   inchm keys [--markdown]
 #include <iostream>
 #include <string>
@@ -18,7 +18,7 @@ constexpr const char* kUsage =
     "usage:\n"
     "  inchm run SCENE.toml [--out DIR] [--set key.path=value]... [--threads N] [--restart SNAPSHOT.h5 | "
     "--initial-state FILE.h5] [--quiet]\n"
-    "  inchm check SCENE.toml [--set key.path=value]...\n"
+    "  inchm check SCENE.toml [--set key.path=value]... [--contracts]\n"
     "  inchm keys [--markdown]      the scene reference (all blocks and keys)\n"
     "  inchm --version\n";
 
@@ -26,6 +26,7 @@ struct CommandLine {
   std::string command, scene;
   std::vector<std::string> overrides;
   inchm::RunOptions run;
+  bool contracts = false;  ///< check: print each stage's contract
 };
 
 CommandLine parse(int argc, char** argv) {
@@ -48,6 +49,7 @@ CommandLine parse(int argc, char** argv) {
     else if (a == "--initial-state" && c.command == "run") c.run.initial_state = value(a);
     else if (a == "--quiet" && c.command == "run") c.run.quiet = true;
     else if (a == "--markdown" && c.command == "keys") continue;
+    else if (a == "--contracts" && c.command == "check") c.contracts = true;
     else if (a == "--threads" && c.command == "run") {
       const std::string v = value(a);
       try {
@@ -93,8 +95,11 @@ int main(int argc, char** argv) {
     if (c.command == "check") {
       inchm::Simulation sim(scene);
       inchm::seed_particles(sim);
-      std::cout << scene.effective_toml() << "\n# particles: " << sim.particles.size() << "\n# step plan:\n";
-      const std::string plan = inchm::describe(sim.plan);
+      std::string processes;
+      for (const auto& name : sim.process_names) processes += " " + name;
+      std::cout << scene.effective_toml() << "\n# particles: " << sim.particles.size()
+                << "\n# processes:" << (processes.empty() ? " none" : processes) << "\n# step plan:\n";
+      const std::string plan = inchm::describe(sim.plan, c.contracts);
       std::string line;
       for (char ch : plan) {
         line += ch;

@@ -21,6 +21,7 @@ std::vector<std::vector<double>*> ParticleStore::real_fields() {
   if (has_strength)
     fields.insert(fields.end(), {&dev_xx, &dev_yy, &dev_xy, &plastic_strain, &plastic_strain_rate, &dev_half_xx,
                                  &dev_half_yy, &dev_half_xy, &yield_stress, &shear_modulus});
+  for (auto& [name, f] : process_fields) fields.push_back(&f);
   return fields;
 }
 

@@ -8,6 +8,7 @@
 /// gas-only scene carries none of them. Kernels use `_p` for particle quantities.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,11 @@ struct ParticleStore {
   std::vector<double> stress_half;                        ///< P + q at n+1/2 used in force and work [100 GPa]
   std::vector<double> visc_q;                             ///< artificial viscous pressure q at n+1/2 [100 GPa]
   std::vector<double> rho_work, energy_work, sound_work;  ///< predictor scratch
+
+  /// Fields a process adds by name (processes/process.hpp), kept in step with the particles by
+  /// resize and compact. std::map: a reference to one stays valid while others are added.
+  std::vector<double>& add_process_field(const std::string& name) { return process_fields[name]; }
+  std::map<std::string, std::vector<double>> process_fields;
 
   std::size_t size() const { return x.size(); }
   /// Every per-particle real array, so resize and compact cannot miss a field.

@@ -33,7 +33,7 @@ std::string describe_holder(const Holder& h) {
 /// The first stage after position k that reads `logical` before any stage writes it again.
 const Stage* later_reader(const StepPlan& plan, std::size_t k, const std::string& logical) {
   for (std::size_t j = k + 1; j < plan.size(); ++j) {
-    if (contains(plan[j].contract.reads, logical)) return &plan[j];
+    if (contains(plan[j].contract.reads, logical) || contains(plan[j].contract.reads, logical + "@n")) return &plan[j];
     if (contains(plan[j].contract.writes, logical)) return nullptr;
   }
   return nullptr;
@@ -55,8 +55,14 @@ void check_contracts(const StepPlan& plan, const std::vector<std::string>& carri
   };
   for (std::size_t k = 0; k < plan.size(); ++k) {
     const Stage& s = plan[k];
-    for (const auto& r : s.contract.reads) {
+    for (const auto& read : s.contract.reads) {
+      // "X@n": the value X was carried into the step with, before any stage wrote it.
+      const bool at_n = read.size() > 2 && read.compare(read.size() - 2, 2, "@n") == 0;
+      const std::string r = at_n ? read.substr(0, read.size() - 2) : read;
       const auto it = holds.find(storage_of(r));
+      if (at_n && it != holds.end() && it->second.logical == r && !it->second.by.empty())
+        fail(s, "reads '" + r + "' at time n, but stage '" + it->second.by +
+                    "' has already advanced it (the stage must run before that one)");
       const Holder h = it == holds.end() ? Holder{} : it->second;
       if (h.logical != r)
         fail(s, "reads '" + r + "', but " +
@@ -67,8 +73,8 @@ void check_contracts(const StepPlan& plan, const std::vector<std::string>& carri
       const auto it = holds.find(storage_of(x));
       if (it != holds.end() && !it->second.logical.empty())
         if (const Stage* reader = later_reader(plan, k, it->second.logical))
-          fail(s, "borrows '" + x + "' as scratch, but it holds " + describe_holder(it->second) +
-                      ", which stage '" + reader->name + "' reads later");
+          fail(s, "borrows '" + x + "' as scratch, but it holds " + describe_holder(it->second) + ", which stage '" +
+                      reader->name + "' reads later");
       holds[storage_of(x)] = {"", s.name};
     }
     for (const auto& w : s.contract.writes) holds[storage_of(w)] = {w, s.name};

@@ -6,7 +6,8 @@
 /// v^n the predictor reads lives in the grid's half-step velocity arrays until advance_nodes
 /// overwrites them); the check follows what each storage array holds through the step:
 ///  - every array a stage reads holds what the stage expects: carried from the previous step
-///    (state) or written earlier in this step and not overwritten since;
+///    (state) or written earlier in this step and not overwritten since; a read "X@n" needs
+///    X as the step found it, before any stage advanced it (the deviator update's x^n, V^n);
 ///  - a stage borrows a scratch array only when no later stage still needs its contents;
 ///  - at the end of the step every carried array holds its own contents again (the next step
 ///    starts from them).

@@ -23,8 +23,8 @@ const std::vector<LedgerTerm>& core_ledger_terms() {
        Budget::Energy, -1},
       {"transfer_mismatch", "g cm^2/us^2", "FLIP grid-to-particle kinetic energy mismatch, returned to E"},
       {"energy_floor_added", "g cm^2/us^2", "internal energy the floors added", Budget::Energy, +1},
-      {"energy_floor_count", "1", "times a particle's negative E was raised to 0 (counted, never hidden)",
-       Budget::None, 0, true},
+      {"energy_floor_count", "1", "times a particle's negative E was raised to 0 (counted, never hidden)", Budget::None,
+       0, true},
   };
   return terms;
 }

@@ -82,9 +82,9 @@ void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Bal
   history_ << '\n';
   for (std::size_t m = 0; m + 1 < sums.size(); ++m) {
     const auto& s = sums[m];
-    materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ','
-               << s.momentum_x << ',' << s.momentum_y << ',' << s.kinetic_energy << ',' << s.internal_energy << ','
-               << s.x_lo << ',' << s.x_hi << ',' << s.y_lo << ',' << s.y_hi << ',' << s.particles << '\n';
+    materials_ << sim_.step << ',' << sim_.time << ',' << sim_.materials[m].name << ',' << s.mass << ',' << s.momentum_x
+               << ',' << s.momentum_y << ',' << s.kinetic_energy << ',' << s.internal_energy << ',' << s.x_lo << ','
+               << s.x_hi << ',' << s.y_lo << ',' << s.y_hi << ',' << s.particles << '\n';
   }
   history_.flush();
   materials_.flush();

@@ -133,17 +133,22 @@ void place_stage(StepPlan& plan, PlacedStage placed) {
                          ", which the plan does not have");
 }
 
+std::vector<std::string> carried_arrays(const Simulation& sim) {
+  std::vector<std::string> carried = core_carried();
+  for (const auto& p : sim.processes)
+    for (auto& c : p->carried()) carried.push_back(std::move(c));
+  return carried;
+}
+
 StepPlan build_step_plan(const Simulation& sim) {
   StepPlan plan = core_stages(sim);
-  std::vector<std::string> carried = core_carried();
   for (std::size_t k = 0; k < sim.processes.size(); ++k) {
     for (auto& placed : sim.processes[k]->stages(sim)) {
       placed.stage.owner = sim.process_names[k];
       place_stage(plan, std::move(placed));
     }
-    for (auto& c : sim.processes[k]->carried()) carried.push_back(std::move(c));
   }
-  check_contracts(plan, carried);
+  check_contracts(plan, carried_arrays(sim));
   return plan;
 }
 

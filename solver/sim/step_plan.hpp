@@ -57,6 +57,10 @@ using StepPlan = std::vector<Stage>;
 /// in registry order; contracts checked (std::logic_error naming the stage and array).
 StepPlan build_step_plan(const Simulation& sim);
 
+/// The logical arrays a step of this simulation starts from: the core particle state and what
+/// its processes carry.
+std::vector<std::string> carried_arrays(const Simulation& sim);
+
 /// Insert a process's stage into a plan by its placement (std::logic_error when no anchor is
 /// in the plan).
 void place_stage(StepPlan& plan, PlacedStage placed);

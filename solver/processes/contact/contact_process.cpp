@@ -22,8 +22,8 @@ class ContactProcess final : public Process {
     s.contact_gap_tolerance = block.real("gap_tolerance");
     s.contact_heat_to_internal = block.text("heat") == "internal";
     // One velocity field (a layer of every node array) per body.
-    sim.grid = Grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y,
-                    static_cast<int>(scene.bodies.size()));
+    sim.grid =
+        Grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y, static_cast<int>(scene.bodies.size()));
     sim.particles.has_fields = true;
   }
 
@@ -40,7 +40,7 @@ class ContactProcess final : public Process {
               "approaching normal velocities equalised along the mass-gradient normal "
               "(momentum-conserving), Coulomb friction; bodies separate freely",
           &resolve_contact,
-          {{"shape", "particles.position", "particles.domain", "particles.velocity_field", "grid.mass",
+          {{"shape", "particles.position@n", "particles.domain@n", "particles.velocity_field", "grid.mass",
             "grid.mass_gradient", "grid.velocity_n", "grid.force", "grid.half_velocity", "grid.velocity_delta",
             "grid.held"},
            {"grid.half_velocity", "grid.velocity_delta", "grid.contact"},

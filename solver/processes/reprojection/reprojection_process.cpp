@@ -18,7 +18,7 @@ class ReprojectionProcess final : public Process {
   }
 
   std::vector<PlacedStage> stages(const Simulation& sim) override {
-    std::vector<std::string> reads{"shape",    "particles.mass",      "grid.mass", "grid.velocity_n",
+    std::vector<std::string> reads{"shape",      "particles.mass",      "grid.mass", "grid.velocity_n",
                                    "grid.force", "grid.velocity_delta", "grid.held", "grid.half_velocity"};
     std::vector<std::string> writes{"grid.half_velocity", "grid.reprojected"};
     if (sim.grid.fields() > 1) {  // with contact: the contact nodes' terms are rebooked too

@@ -15,8 +15,8 @@ class ShockSmoothingProcess final : public Process {
     return {{{"smooth_velocity_in_shocks",
               "relax particle velocities to the local mean where q dominates (momentum-conserving)",
               &smooth_velocity_in_shocks,
-              {{"shape", "grid.mass", "particles.visc_q", "particles.pressure", "particles.mass",
-                "particles.velocity", "particles.energy"},
+              {{"shape", "grid.mass", "particles.visc_q", "particles.pressure", "particles.mass", "particles.velocity",
+                "particles.energy"},
                {"particles.velocity", "particles.energy"},
                // node sums of m v and m * switch, the particles' heat
                {"grid.velocity_delta", "grid.force", "particles.rho_work"}}},

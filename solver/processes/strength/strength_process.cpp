@@ -64,18 +64,18 @@ class StrengthProcess final : public Process {
                      {"grid.force"},
                      {}}},
                    {W::Replace, {"node_forces"}}});
-    out.push_back({{"update_deviator",
-                    "deviatoric work into E; S^{n+1} (Jaumann, Hooke, von Mises radial return), plastic strain and "
-                    "rate",
-                    &update_deviator,
-                    {with(gradient_inputs,
-                          {"grid.half_velocity", "particles.deviator_half", "particles.volume", "particles.mass",
-                           "particles.energy", "particles.deviator", "particles.shear_modulus",
-                           "particles.yield_stress", "particles.plastic_strain"}),
-                     {"particles.energy", "particles.deviator", "particles.plastic_strain",
-                      "particles.plastic_strain_rate"},
-                     {}}},
-                   {W::Before, {"update_particles"}}});
+    out.push_back(
+        {{"update_deviator",
+          "deviatoric work into E; S^{n+1} (Jaumann, Hooke, von Mises radial return), plastic strain and "
+          "rate",
+          &update_deviator,
+          {with({"shape", "particles.position@n"},
+                {"grid.half_velocity", "particles.deviator_half", "particles.volume@n", "particles.mass",
+                 "particles.energy", "particles.deviator", "particles.shear_modulus", "particles.yield_stress",
+                 "particles.plastic_strain"}),
+           {"particles.energy", "particles.deviator", "particles.plastic_strain", "particles.plastic_strain_rate"},
+           {}}},
+         {W::Before, {"update_particles"}}});
     out.push_back({{"strength_state",
                     "Y, G per strength model at the new state",
                     &evaluate_strength,
@@ -97,8 +97,8 @@ class StrengthProcess final : public Process {
   }
 
   std::vector<std::string> carried() const override {
-    return {"particles.deviator", "particles.plastic_strain", "particles.plastic_strain_rate",
-            "particles.yield_stress", "particles.shear_modulus"};
+    return {"particles.deviator", "particles.plastic_strain", "particles.plastic_strain_rate", "particles.yield_stress",
+            "particles.shear_modulus"};
   }
 
   void after_eos(Simulation& sim) const override { evaluate_strength(sim); }
@@ -120,7 +120,8 @@ class StrengthProcess final : public Process {
     // state may omit them (unstressed, no plastic strain).
     auto& ps = sim.particles;
     if (dump.has("stress_deviator")) dump.split("stress_deviator", {&ps.dev_xx, &ps.dev_yy, &ps.dev_xy});
-    else if (dump.restart()) dump.fail("restart dump has no dataset 'stress_deviator' (the scene has a strength model)");
+    else if (dump.restart())
+      dump.fail("restart dump has no dataset 'stress_deviator' (the scene has a strength model)");
     for (auto [name, target] :
          {std::pair{"plastic_strain", &ps.plastic_strain}, std::pair{"plastic_strain_rate", &ps.plastic_strain_rate}}) {
       if (dump.has(name)) *target = dump.reals(name, 1);
