@@ -31,8 +31,13 @@ struct LedgerTerm {
   LedgerTerm() = default;
   LedgerTerm(std::string name_, std::string unit_, std::string doc_, Budget budget_ = Budget::None, int sign_ = 0,
              bool count_ = false, std::string owner_ = "")
-      : name(std::move(name_)), unit(std::move(unit_)), doc(std::move(doc_)), budget(budget_), sign(sign_),
-        count(count_), owner(std::move(owner_)) {}
+      : name(std::move(name_)),
+        unit(std::move(unit_)),
+        doc(std::move(doc_)),
+        budget(budget_),
+        sign(sign_),
+        count(count_),
+        owner(std::move(owner_)) {}
   std::string name;  ///< history.csv column, summary.json "ledger" key, snapshot attribute "ledger_" + name
   std::string unit;  ///< e.g. "g cm^2/us^2"
   std::string doc;

@@ -25,7 +25,7 @@ void update_particles(Simulation& sim) {
   const double max_half = sim.settings.max_half_width;
   const bool gimp = sim.settings.shape == ShapeKind::Gimp;
   // With the re-projected half-step velocity the work already equals the particles' FLIP
-  // kinetic-energy change (stages/reprojection.cpp): there is no mismatch to return.
+  // kinetic-energy change (processes/reprojection/reprojection_stage.cpp): there is no mismatch to return.
   const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
   const std::size_t n = ps.size();
 

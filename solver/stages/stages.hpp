@@ -9,7 +9,8 @@
 /// the same stress sigma* = P + q and the same half-step node velocity, so the kinetic energy the
 /// grid gains is exactly the internal energy the particles lose. The FLIP kinetic-energy
 /// mismatch of the grid-to-particle transfer is returned to each particle's internal energy
-/// (none with numerics.half_step_velocity = "reprojected": reproject_half_step).
+/// (none with numerics.half_step_velocity = "reprojected": processes/reprojection/).
+/// Optional physics adds its own stages (solver/processes/).
 
 #include <vector>
 
@@ -22,16 +23,14 @@ void project_to_grid(Simulation& sim);   ///< node mass and momentum, v_i^n
 /// div v^n, q and sigma* = P^n + q^n from the constrained v^n (left in the grid's half-step
 /// arrays for the deviator predictor); the first-order variant stops here.
 void pressure_at_n(Simulation& sim);
-void predict_density_energy(Simulation& sim);     ///< rho*, E* at n+1/2 from div v^n (the predictor)
-void pressure_at_half_step(Simulation& sim);      ///< sigma* = P(rho*, E*) + q per material
-void node_forces(Simulation& sim);                ///< f_i
-void advance_nodes(Simulation& sim);              ///< v_i^{n+1/2}, v_i^{n+1}, boundary conditions, boundary work
-void reproject_half_step(Simulation& sim);        ///< v^{n+1/2} = v^n + P I dv / 2 (stages/reprojection.cpp)
-void update_particles(Simulation& sim);           ///< density, energy, velocity (FLIP/PIC), position, domain
-void smooth_velocity_in_shocks(Simulation& sim);  ///< momentum-conserving relaxation behind a shock switch
-void equation_of_state(Simulation& sim);          ///< P^{n+1}, c^{n+1}
-void remove_outflow(Simulation& sim);             ///< particles leaving through outflow sides
-void choose_time_step(Simulation& sim);           ///< CFL limit for the next step
+void predict_density_energy(Simulation& sim);  ///< rho*, E* at n+1/2 from div v^n (the predictor)
+void pressure_at_half_step(Simulation& sim);   ///< sigma* = P(rho*, E*) + q per material
+void node_forces(Simulation& sim);             ///< f_i
+void advance_nodes(Simulation& sim);           ///< v_i^{n+1/2}, v_i^{n+1}, boundary conditions, boundary work
+void update_particles(Simulation& sim);        ///< density, energy, velocity (FLIP/PIC), position, domain
+void equation_of_state(Simulation& sim);       ///< P^{n+1}, c^{n+1}
+void remove_outflow(Simulation& sim);          ///< particles leaving through outflow sides
+void choose_time_step(Simulation& sim);        ///< CFL limit for the next step
 
 /// Node velocity at time n with the walls' normal velocities imposed (for the predictor, which
 /// must not see the unconstrained projection next to a wall). Not a stage.

@@ -2,7 +2,7 @@
 /// @file deviator.hpp
 /// @brief Pointwise Wilkins update of the stress deviator (M13): Jaumann rotation, Hooke's law
 /// in rate form, von Mises radial return. Inline: called per particle inside the stages'
-/// loops (solver/stages/strength.cpp) and by the unit tests directly.
+/// loops (solver/processes/strength/strength_stages.cpp) and by the unit tests directly.
 ///
 /// Components in the (x, y) plane plus the out-of-plane one "tt" (the hoop direction in
 /// axisymmetric geometry, z in planar plane strain). The deviator is traceless and every step

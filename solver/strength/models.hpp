@@ -22,7 +22,7 @@
 ///     specific_heat [required], melt_temperature [required, constant: the density dependence
 ///     of SG's melt curve is not modelled].
 /// Plastic strain eps_p and its rate epsdot_p are per-particle fields updated by the radial
-/// return (solver/stages/strength.cpp).
+/// return (solver/processes/strength/strength_stages.cpp).
 
 #include "strength/strength.hpp"
 

@@ -25,7 +25,9 @@ class Tracer final : public Process {
   explicit Tracer(Simulation& sim) : tracer_(sim.particles.add_process_field("tracer")) {}
 
   std::vector<PlacedStage> stages(const Simulation&) override {
-    return {{{"advance_tracer", "tracer += dt |v|^2 (test-only process)", [this](Simulation& s) { advance(s); },
+    return {{{"advance_tracer",
+              "tracer += dt |v|^2 (test-only process)",
+              [this](Simulation& s) { advance(s); },
               {{"particles.velocity", "particles.tracer"}, {"particles.tracer"}, {}}},
              {Placement::Where::After, {"update_particles"}}}};
   }
@@ -74,7 +76,8 @@ TEST(ProcessInterface, ATestOnlyProcessAddsAFieldAStageAndALedgerTerm) {
   const auto scene = testing::scene_from_text(short_box());
   Simulation sim(scene, registry);
   ASSERT_EQ(sim.process_names, std::vector<std::string>{"tracer"});
-  const auto at = std::find_if(sim.plan.begin(), sim.plan.end(), [](const Stage& s) { return s.name == "advance_tracer"; });
+  const auto at =
+      std::find_if(sim.plan.begin(), sim.plan.end(), [](const Stage& s) { return s.name == "advance_tracer"; });
   ASSERT_NE(at, sim.plan.end());
   EXPECT_EQ((at - 1)->name, "update_particles");
   EXPECT_EQ(at->owner, "tracer");

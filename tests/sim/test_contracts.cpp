@@ -13,7 +13,10 @@
 namespace inchm {
 namespace {
 
-Stage stage(const std::string& name, StageContract c) { return Stage(name, "", [](Simulation&) {}, std::move(c)); }
+Stage stage(const std::string& name, StageContract c) {
+  return Stage(
+      name, "", [](Simulation&) {}, std::move(c));
+}
 
 /// The message check_contracts throws, or "" when the plan is fine.
 std::string violation(const StepPlan& plan, const std::vector<std::string>& carried = {}) {
@@ -157,8 +160,8 @@ TEST(StageContracts, CheckPrintsTheContracts) {
   const auto scene = testing::scene_from_text(solid_scene());
   Simulation sim(scene);
   const std::string text = describe(sim.plan, true);
-  expect_mentions(text, {"update_deviator", "process: strength", "reads:", "particles.position@n", "writes:",
-                         "in place of node_forces"});
+  expect_mentions(text, {"update_deviator", "process: strength", "reads:", "particles.position@n",
+                         "writes:", "in place of node_forces"});
 }
 
 }  // namespace

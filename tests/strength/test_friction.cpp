@@ -119,7 +119,7 @@ TEST(WallFriction, CoulombLawAtEveryNodeAndTheEnergyBalanceCloses) {
 
 TEST(WallFriction, EnergyBalanceClosesWithTheReprojectedHalfStep) {
   // numerics.half_step_velocity = "reprojected" rebooks friction's energy with v_hat
-  // (stages/reprojection.cpp): the balance must still close and fixed walls do no other work.
+  // (processes/reprojection/reprojection_stage.cpp): the balance must still close and fixed walls do no other work.
   const auto o = run(0.3, 300, {"numerics.half_step_velocity=reprojected"});
   EXPECT_EQ(o.violations, 0);
   EXPECT_LT(o.friction_work, -1e-3 * o.kinetic0);

@@ -1,4 +1,4 @@
-// The strength stages in the step (solver/stages/strength.cpp): plan and allocation only for
+// The strength stages in the step (solver/processes/strength/strength_stages.cpp): plan and allocation only for
 // solids, a uniform stress on a perturbed layout gives zero interior node force, a rigidly
 // spinning pre-stressed body keeps its invariants through update_deviator.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "stages/strength.hpp"
+#include "processes/strength/strength_stages.hpp"
 #include "strength/deviator.hpp"
 #include "support/scene_fixture.hpp"
 

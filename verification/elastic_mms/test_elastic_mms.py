@@ -352,7 +352,7 @@ def test_time_error_first_order_part_is_dt_h2():
 
 @pytest.mark.quick
 def test_time_order_with_the_reprojected_half_step():
-    """numerics.half_step_velocity = "reprojected" (stages/reprojection.cpp) takes the O(dt h^2)
+    """numerics.half_step_velocity = "reprojected" (processes/reprojection/reprojection_stage.cpp) takes the O(dt h^2)
     term away: the fixed-grid time order must reach the gate (measured 2.00, 1.98, 2.02 velocity,
     2.00, 2.02, 2.02 stress at 16 cells), with the energy still closed in every run (_run)."""
     errs = _time_errors("quick", REPROJECTED, tag="time_reprojected")

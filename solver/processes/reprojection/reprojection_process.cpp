@@ -1,11 +1,11 @@
 // The re-projected half step (numerics.half_step_velocity = "reprojected"): v^{n+1/2} =
 // v^n + P I dv / 2 at free node components, the midpoint of successive projected velocities
-// (stages/reprojection.cpp has the stage and the argument).
+// (processes/reprojection/reprojection_stage.cpp has the stage and the argument).
 #include "processes/reprojection/reprojection_process.hpp"
 
+#include "processes/reprojection/reprojection_process.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
-#include "stages/stages.hpp"
 
 namespace inchm {
 namespace {

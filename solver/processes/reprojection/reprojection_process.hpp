@@ -9,4 +9,7 @@ namespace inchm {
 
 ProcessSpec reprojection_process();
 
+/// v^{n+1/2} = v^n + P I dv / 2 at free node components (reprojection_stage.cpp).
+void reproject_half_step(Simulation& sim);
+
 }  // namespace inchm

@@ -1,10 +1,11 @@
 // M5: particle velocities relaxed to the local mean where the viscosity dominates
-// (numerics.flip_in_shocks < 1; stages/shock_smoothing.cpp has the stage and its measurements).
+// (numerics.flip_in_shocks < 1; processes/shock_smoothing/shock_smoothing_stage.cpp has the stage and its
+// measurements).
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
 
+#include "processes/shock_smoothing/shock_smoothing_process.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
-#include "stages/stages.hpp"
 
 namespace inchm {
 namespace {

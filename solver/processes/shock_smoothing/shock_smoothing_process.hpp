@@ -9,4 +9,7 @@ namespace inchm {
 
 ProcessSpec shock_smoothing_process();
 
+/// Momentum-conserving relaxation of particle velocities where q dominates (shock_smoothing_stage.cpp).
+void smooth_velocity_in_shocks(Simulation& sim);
+
 }  // namespace inchm

@@ -1,12 +1,12 @@
 // The strength process: which stages a solid adds, where, with what contract, and its state in
-// snapshots. The physics is stages/strength.cpp and the models solver/strength/.
+// snapshots. The physics is processes/strength/strength_stages.cpp and the models solver/strength/.
 #include "processes/strength/strength_process.hpp"
 
 #include <algorithm>
 
+#include "processes/strength/strength_stages.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
-#include "stages/strength.hpp"
 
 namespace inchm {
 namespace {

@@ -5,7 +5,7 @@
 /// the first-order variant), node_forces_with_deviator (in place of node_forces),
 /// update_deviator (before update_particles), strength_state (after equation_of_state) and
 /// strength_time_step (after choose_time_step); datasets stress_deviator, stress_deviator_tt
-/// (derived), plastic_strain, plastic_strain_rate. The stages are stages/strength.hpp.
+/// (derived), plastic_strain, plastic_strain_rate. The stages are processes/strength/strength_stages.hpp.
 
 #include "processes/process.hpp"
 

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "processes/shock_smoothing/shock_smoothing_process.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
 #include "stages/stages.hpp"

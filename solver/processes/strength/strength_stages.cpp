@@ -1,6 +1,6 @@
 // The strength stages (M13-M14): stress deviator at particles, its force and work, and the
-// Wilkins update. See stages/strength.hpp for where each sits in the step and why.
-#include "stages/strength.hpp"
+// Wilkins update. See processes/strength/strength_stages.hpp for where each sits in the step and why.
+#include "processes/strength/strength_stages.hpp"
 
 #include <algorithm>
 #include <array>

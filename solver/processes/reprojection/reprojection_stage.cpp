@@ -18,6 +18,7 @@
 // still closes to round-off.
 #include <cmath>
 
+#include "processes/reprojection/reprojection_process.hpp"
 #include "sim/simulation.hpp"
 #include "stages/constraints.hpp"
 #include "stages/parallel.hpp"
