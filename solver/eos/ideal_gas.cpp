@@ -6,18 +6,16 @@
 namespace inchm {
 
 const scene::BlockSpec& IdealGas::spec() {
-  static const scene::BlockSpec s{
-      "materials.eos (type = \"ideal_gas\")",
-      "Ideal (polytropic) gas, P = (gamma - 1) rho E.",
-      {{"type", scene::KeyKind::Choice, "\"ideal_gas\"", units::dimensionless(), "EOS model name", {"ideal_gas"}},
-       {"gamma", scene::KeyKind::Quantity, "1.4", units::dimensionless(), "ratio of specific heats (> 1)"}}};
+  using scene::key::choice, scene::key::quantity;
+  static const scene::BlockSpec s{"materials.eos (type = \"ideal_gas\")",
+                                  "Ideal (polytropic) gas, P = (gamma - 1) rho E.",
+                                  {choice("type", "\"ideal_gas\"", {"ideal_gas"}, "EOS model name"),
+                                   quantity("gamma", "1.4", units::dimensionless(), "ratio of specific heats", "> 1")}};
   return s;
 }
 
 std::unique_ptr<Eos> IdealGas::make(const scene::Block& block) {
-  const double gamma = block.real("gamma");
-  if (!(gamma > 1.0)) block.fail("gamma", "must be greater than 1");
-  return std::make_unique<IdealGas>(gamma);
+  return std::make_unique<IdealGas>(block.real("gamma"));
 }
 
 void IdealGas::evaluate(const EosBatch& b) const {

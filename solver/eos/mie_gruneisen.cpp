@@ -22,31 +22,25 @@ void evaluate_batch(const Model& model, const EosBatch& b) {
   }
 }
 
-void require_positive(const scene::Block& block, const char* key) {
-  if (!(block.real(key) > 0.0)) block.fail(key, "must be positive");
-}
-
 }  // namespace
 
 // ----- the paper's form --------------------------------------------------------------------
 
 const scene::BlockSpec& MieGruneisen::spec() {
-  using scene::KeyKind;
+  using scene::key::choice, scene::key::quantity;
   static const scene::BlockSpec s{
       "materials.eos (type = \"mie_gruneisen\")",
       "Mie-Grueneisen in the paper's form: P = rho0 c0^2 / n ((rho/rho0)^n - 1) + Gamma rho E; "
       "c^2 = c0^2 (rho/rho0)^(n-1) + Gamma E + Gamma P / rho. Reference bulk modulus K = rho0 c0^2.",
-      {{"type", KeyKind::Choice, "\"mie_gruneisen\"", units::dimensionless(), "EOS model name", {"mie_gruneisen"}},
-       {"rho0", KeyKind::Quantity, "", units::density(), "reference density (e.g. \"7.85 g/cm3\")", {}},
-       {"c0", KeyKind::Quantity, "", units::velocity(), "bulk sound speed at rho0, E = 0 (e.g. \"4.67 km/s\")", {}},
-       {"n", KeyKind::Quantity, "", units::dimensionless(), "exponent of the cold curve (> 0)", {}},
-       {"gruneisen", KeyKind::Quantity, "", units::dimensionless(), "Grueneisen coefficient Gamma (>= 0)", {}}}};
+      {choice("type", "\"mie_gruneisen\"", {"mie_gruneisen"}, "EOS model name"),
+       quantity("rho0", "", units::density(), "reference density (e.g. \"7.85 g/cm3\")", "> 0"),
+       quantity("c0", "", units::velocity(), "bulk sound speed at rho0, E = 0 (e.g. \"4.67 km/s\")", "> 0"),
+       quantity("n", "", units::dimensionless(), "exponent of the cold curve", "> 0"),
+       quantity("gruneisen", "", units::dimensionless(), "Grueneisen coefficient Gamma", ">= 0")}};
   return s;
 }
 
 std::unique_ptr<Eos> MieGruneisen::make(const scene::Block& block) {
-  for (const char* key : {"rho0", "c0", "n"}) require_positive(block, key);
-  if (block.real("gruneisen") < 0.0) block.fail("gruneisen", "must be >= 0");
   return std::make_unique<MieGruneisen>(block.real("rho0"), block.real("c0"), block.real("n"), block.real("gruneisen"));
 }
 
@@ -77,34 +71,22 @@ double MieGruneisen::energy_from_pressure(double rho, double p) const {
 // ----- the Us-up form -----------------------------------------------------------------------
 
 const scene::BlockSpec& MieGruneisenUsUp::spec() {
-  using scene::KeyKind;
+  using scene::key::choice, scene::key::quantity;
   static const scene::BlockSpec s{
       "materials.eos (type = \"mie_gruneisen_us_up\")",
       "Mie-Grueneisen on the shock Hugoniot Us = c0 + s up: with x = 1 - rho0/rho, P = P_r + Gamma0 rho0 (E - E_r); "
       "compression: P_r = rho0 c0^2 x / (1 - s x)^2, E_r = P_r x / (2 rho0); expansion (x < 0): the same with s = 0 "
       "(P_r = rho0 c0^2 x, E_r = c0^2 x^2 / 2, continuous slope at rho0). No state beyond rho/rho0 = s/(s-1).",
-      {{"type",
-        KeyKind::Choice,
-        "\"mie_gruneisen_us_up\"",
-        units::dimensionless(),
-        "EOS model name",
-        {"mie_gruneisen_us_up"}},
-       {"rho0", KeyKind::Quantity, "", units::density(), "reference density", {}},
-       {"c0", KeyKind::Quantity, "", units::velocity(), "Us-up intercept (bulk sound speed at rho0)", {}},
-       {"s", KeyKind::Quantity, "", units::dimensionless(), "Us-up slope (>= 0)", {}},
-       {"gruneisen0",
-        KeyKind::Quantity,
-        "",
-        units::dimensionless(),
-        "Grueneisen coefficient at rho0 (Gamma rho = Gamma0 rho0); >= 0",
-        {}}}};
+      {choice("type", "\"mie_gruneisen_us_up\"", {"mie_gruneisen_us_up"}, "EOS model name"),
+       quantity("rho0", "", units::density(), "reference density", "> 0"),
+       quantity("c0", "", units::velocity(), "Us-up intercept (bulk sound speed at rho0)", "> 0"),
+       quantity("s", "", units::dimensionless(), "Us-up slope", ">= 0"),
+       quantity("gruneisen0", "", units::dimensionless(), "Grueneisen coefficient at rho0 (Gamma rho = Gamma0 rho0)",
+                ">= 0")}};
   return s;
 }
 
 std::unique_ptr<Eos> MieGruneisenUsUp::make(const scene::Block& block) {
-  for (const char* key : {"rho0", "c0"}) require_positive(block, key);
-  if (block.real("s") < 0.0) block.fail("s", "must be >= 0");
-  if (block.real("gruneisen0") < 0.0) block.fail("gruneisen0", "must be >= 0");
   return std::make_unique<MieGruneisenUsUp>(block.real("rho0"), block.real("c0"), block.real("s"),
                                             block.real("gruneisen0"));
 }

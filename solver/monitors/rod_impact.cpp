@@ -83,8 +83,6 @@ class RodImpact final : public Monitor {
     ringing_period_ = b.text("average_over") == "ringing_period";
     face_band_ = b.real("face_band") * scene.cell;
     cell_ = scene.cell;
-    if (!(rest_fraction_ > 0 && rest_fraction_ < 1)) b.fail("rest_fraction", "must be in (0, 1)");
-    if (averaging_time_ < 0) b.fail("averaging_time", "must not be negative");
     (void)sim;
   }
 

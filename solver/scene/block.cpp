@@ -87,6 +87,27 @@ Value value_from(const toml::node& node, const KeySpec& k, const std::string& ke
   throw wrong();
 }
 
+/// A value outside its key's declared range is an error naming the key, the value and the range.
+void check_range(const KeySpec& k, const Value& value, const std::string& key_path, const SourceLocation& where) {
+  if (k.range.empty()) return;
+  const std::string range = k.range.to_string();
+  const std::string expected = k.range.min && k.range.max ? "in " + range : range;
+  const bool has_unit = !(k.dimension == units::dimensionless());
+  auto check = [&](double x, const std::string& which) {
+    if (k.range.contains(x)) return;
+    std::ostringstream got;
+    got.precision(15);
+    got << x;
+    if (has_unit) got << " [" << units::internal_unit_name(k.dimension) << "]";
+    throw InputError(where, "key '" + key_path + "': " + which + "must be " + expected + ", got " + got.str());
+  };
+  if (const auto* x = std::get_if<double>(&value)) check(*x, "");
+  else if (const auto* n = std::get_if<long>(&value)) check(static_cast<double>(*n), "");
+  else if (const auto* xs = std::get_if<std::vector<double>>(&value))
+    for (double x : *xs) check(x, "every element ");
+  else throw std::logic_error("key '" + key_path + "' declares a range but is not a number");
+}
+
 std::string format_number(double x) {
   std::ostringstream os;
   os.precision(17);
@@ -179,7 +200,9 @@ Block read_block(const toml::table& table, const BlockSpec& spec, const std::str
                        "unknown key '" + key_path(name) + "' (block [" + spec.name + "] accepts: " + known + ")");
     }
     const SourceLocation where = location_of(node.source(), file);
-    block.set(name, value_from(node, *it, key_path(name), where), where, true);
+    Value value = value_from(node, *it, key_path(name), where);
+    check_range(*it, value, key_path(name), where);
+    block.set(name, std::move(value), where, true);
   }
   for (const auto& k : spec.keys) {
     if (table.contains(k.name)) continue;
@@ -188,7 +211,9 @@ Block read_block(const toml::table& table, const BlockSpec& spec, const std::str
                                              kind_name(k) + ")");
     // Defaults are TOML literals, parsed the same way as user input.
     auto parsed = toml::parse("v = " + k.default_value);
-    block.set(k.name, value_from(*parsed.get("v"), k, key_path(k.name), block.location()), block.location(), false);
+    Value value = value_from(*parsed.get("v"), k, key_path(k.name), block.location());
+    check_range(k, value, key_path(k.name), block.location());  // a default outside its range is a bug of the table
+    block.set(k.name, std::move(value), block.location(), false);
   }
   return block;
 }
@@ -200,12 +225,18 @@ std::string escape_pipes(const std::string& text) {
   for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
   return out;
 }
+
+/// The range column: "`(0, 1]`", "each `>= 0`" for a list, "–" for none.
+std::string range_cell(const KeySpec& k) {
+  if (k.range.empty()) return "–";
+  return (k.kind == KeyKind::QuantityList ? "each `" : "`") + k.range.to_string() + "`";
+}
 }  // namespace
 
 std::string block_reference_markdown(const BlockSpec& spec) {
   std::ostringstream os;
   os << "### `[" << spec.name << "]`\n\n" << spec.doc << "\n\n";
-  os << "| key | type | default | unit | meaning |\n|---|---|---|---|---|\n";
+  os << "| key | type | default | unit | range | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& k : spec.keys) {
     std::string type;
     switch (k.kind) {
@@ -235,7 +266,7 @@ std::string block_reference_markdown(const BlockSpec& spec) {
     os << "| `" << k.name << "` | " << type << " | "
        << (k.default_value.empty() ? "**required**" : "`" + k.default_value + "`") << " | "
        << (has_unit ? units::to_string(k.dimension) + " [" + units::internal_unit_name(k.dimension) + "]" : "–")
-       << " | " << escape_pipes(k.doc) << " |\n";
+       << " | " << range_cell(k) << " | " << escape_pipes(k.doc) << " |\n";
   }
   os << "\n";
   return os.str();

@@ -98,7 +98,7 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
     const auto& c = block.reals("centre");
     if (c.size() != 2) block.fail("centre", "expected [x, y]");
     r.params = {c[0], c[1], block.real("radius"), block.real("inner_radius")};
-    if (!(r.params[2] > r.params[3]) || r.params[3] < 0) block.fail("radius", "need radius > inner_radius >= 0");
+    if (!(r.params[2] > r.params[3])) block.fail("radius", "must be greater than inner_radius");
   } else {
     r.params = block.reals("points");
     if (r.params.size() < 6 || r.params.size() % 2)
@@ -250,14 +250,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   s.boundaries = read_block(table_or_empty("boundaries", false), specs::boundaries(), file, "boundaries");
   s.output = read_block(table_or_empty("output", false), specs::output(), file, "output");
 
-  // Run control.
-  if (!(s.run.real("end_time") > 0)) s.run.fail("end_time", "must be positive");
-  if (!(s.run.real("cfl") > 0 && s.run.real("cfl") <= 1.0)) s.run.fail("cfl", "must be in (0, 1]");
-  if (!(s.run.real("max_volume_change") > 0 && s.run.real("max_volume_change") < 1))
-    s.run.fail("max_volume_change", "must be in (0, 1)");
-  if (s.run.integer("max_steps") < 1) s.run.fail("max_steps", "must be at least 1");
-  if (s.output.integer("history_interval") < 1) s.output.fail("history_interval", "must be at least 1");
-
+  // Plain ranges (cfl in (0, 1], ...) were checked as the blocks were read; what follows relates keys.
   // Grid and geometry.
   s.geometry = Geometry(s.grid.text("geometry") == "axisymmetric" ? GeometryKind::Axisymmetric : GeometryKind::Planar);
   s.x_min = s.grid.real("x_min");
@@ -265,7 +258,6 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   s.y_min = s.grid.real("y_min");
   s.y_max = s.grid.real("y_max");
   s.cell = s.grid.real("cell");
-  if (!(s.cell > 0)) s.grid.fail("cell", "must be positive");
   if (!(s.x_max > s.x_min)) s.grid.fail("x_max", "must be greater than x_min");
   if (!(s.y_max > s.y_min)) s.grid.fail("y_max", "must be greater than y_min");
   s.cells_x = whole_cells(s.x_max - s.x_min, s.cell, s.grid, "x_max");
@@ -275,16 +267,6 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 
   // Numerics.
   s.shape = s.numerics.text("shape") == "linear" ? ShapeKind::Linear : ShapeKind::Gimp;
-  const double flip = s.numerics.real("flip");
-  if (flip < 0 || flip > 1) s.numerics.fail("flip", "must be in [0, 1]");
-  const double flip_shock = s.numerics.real("flip_in_shocks");
-  if (flip_shock < 0 || flip_shock > 1) s.numerics.fail("flip_in_shocks", "must be in [0, 1]");
-  if (!(s.numerics.real("shock_share") > 0 && s.numerics.real("shock_share") <= 1))
-    s.numerics.fail("shock_share", "must be in (0, 1]");
-  if (!(s.numerics.real("max_domain_stretch") >= 0.25 && s.numerics.real("max_domain_stretch") <= 1.0))
-    s.numerics.fail("max_domain_stretch", "must be in [0.25, 1] cells");
-  if (s.viscosity.real("linear") < 0) s.viscosity.fail("linear", "must be >= 0");
-  if (s.viscosity.real("quadratic") < 0) s.viscosity.fail("quadratic", "must be >= 0");
 
   // Boundaries.
   for (Side side : {Side::XMin, Side::XMax, Side::YMin, Side::YMax}) {
@@ -297,16 +279,11 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     if (b.kind != BoundaryKind::Piston && b.velocity != 0.0)
       s.boundaries.fail(key + "_velocity", "only a piston side takes a velocity");
     b.friction = s.boundaries.real(key + "_friction");
-    if (b.friction < 0.0) s.boundaries.fail(key + "_friction", "must be >= 0");
     if (b.kind != BoundaryKind::Wall && b.friction != 0.0)
       s.boundaries.fail(key + "_friction", "only a wall side takes a friction coefficient");
   }
   if (s.geometry.axisymmetric() && s.side(Side::YMin).kind != BoundaryKind::Axis)
     s.boundaries.fail("y_min", "an axisymmetric grid needs y_min = \"axis\"");
-
-  for (double tt : s.output.reals("times"))
-    if (tt < 0) s.output.fail("times", "snapshot times must be >= 0");
-  if (s.output.real("interval") < 0) s.output.fail("interval", "must be >= 0");
 
   // Materials.
   const toml::node* mats = root.get("materials");
@@ -356,7 +333,6 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     body.material_index = static_cast<int>(mit - s.material_names.begin());
     body.region = read_region(sub_table(t, "shape", path, file), file, path + ".shape", s.shape_blocks);
     body.density = bb.real("density");
-    if (!(body.density > 0)) bb.fail("density", "must be positive");
     int given = 0;
     for (auto [key, kind] : {std::pair{"pressure", BodySetting::EnergyGiven::Pressure},
                              std::pair{"specific_internal_energy", BodySetting::EnergyGiven::Specific},
@@ -365,7 +341,6 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
       ++given;
       body.energy_given = kind;
       body.energy_value = bb.real(key);
-      if (body.energy_value < 0) bb.fail(key, "must be >= 0");
       if (given > 1)
         bb.fail(key, "give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy");
     }
@@ -379,9 +354,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     body.centre_x = c[0];
     body.centre_y = c[1];
     body.particles_per_cell = static_cast<int>(bb.integer("particles_per_cell"));
-    if (body.particles_per_cell < 1 || body.particles_per_cell > 8) bb.fail("particles_per_cell", "must be 1..8");
     body.perturbation = bb.real("perturbation");
-    if (body.perturbation < 0 || body.perturbation >= 0.5) bb.fail("perturbation", "must be in [0, 0.5)");
     body.seed = bb.integer("seed");
     s.bodies.push_back(std::move(body));
     s.body_blocks.push_back(std::move(bb));
@@ -407,9 +380,6 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   if (const toml::node* ct = root.get("contact")) {
     if (!ct->is_table()) throw InputError(where_of(*ct, file), "'contact' must be a table [contact]");
     s.contact = read_block(*ct->as_table(), specs::contact(), file, "contact");
-    if (s.contact->real("friction") < 0.0) s.contact->fail("friction", "must be >= 0");
-    if (!(s.contact->real("gap_tolerance") >= 0.0 && s.contact->real("gap_tolerance") <= 1.0))
-      s.contact->fail("gap_tolerance", "must be between 0 and 1 (cells)");
     if (s.bodies.size() < 2)
       throw InputError(where_of(*ct, file),
                        "[contact] needs at least two bodies (each body gets its own velocity field)");

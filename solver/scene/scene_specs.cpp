@@ -2,25 +2,12 @@
 
 namespace inchm::scene::specs {
 namespace {
-using units::Dimension;
-KeySpec q(std::string name, std::string def, Dimension d, std::string doc) {
-  return {std::move(name), KeyKind::Quantity, std::move(def), d, std::move(doc), {}};
-}
-KeySpec i(std::string name, std::string def, std::string doc) {
-  return {std::move(name), KeyKind::Integer, std::move(def), units::dimensionless(), std::move(doc), {}};
-}
-KeySpec b(std::string name, std::string def, std::string doc) {
-  return {std::move(name), KeyKind::Boolean, std::move(def), units::dimensionless(), std::move(doc), {}};
-}
-KeySpec c(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
-  return {std::move(name), KeyKind::Choice, std::move(def), units::dimensionless(), std::move(doc), std::move(choices)};
-}
-KeySpec t(std::string name, std::string def, std::string doc) {
-  return {std::move(name), KeyKind::Text, std::move(def), units::dimensionless(), std::move(doc), {}};
-}
-KeySpec l(std::string name, std::string def, Dimension d, std::string doc) {
-  return {std::move(name), KeyKind::QuantityList, std::move(def), d, std::move(doc), {}};
-}
+using key::boolean;
+using key::choice;
+using key::integer;
+using key::quantity;
+using key::quantity_list;
+using key::text;
 const std::vector<std::string> kSideKinds{"wall", "symmetry", "axis", "outflow", "piston"};
 }  // namespace
 
@@ -28,15 +15,17 @@ const BlockSpec& run() {
   static const BlockSpec s{
       "run",
       "Time control.",
-      {q("end_time", "", units::time(), "simulated time to stop at"),
-       q("cfl", "0.4", units::dimensionless(), "Courant number: dt = cfl * h / max(c + |v| + viscous signal speed)"),
-       q("max_dt", "1e30", units::time(), "upper bound on the time step"),
-       q("max_volume_change", "0.2", units::dimensionless(),
-         "bound on a particle's relative volume change per step: dt * |div v| <= this"),
-       q("min_dt_fraction", "1e-6", units::dimensionless(),
-         "the run fails (exit 3) when dt falls below this fraction of the first step's dt"),
-       i("max_steps", "100000000", "stop (status ok, reason max_steps) after this many steps"),
-       q("progress_interval", "\"2 s\"", units::time(), "wall-clock seconds between progress lines [given in s]")}};
+      {quantity("end_time", "", units::time(), "simulated time to stop at", "> 0"),
+       quantity("cfl", "0.4", units::dimensionless(),
+                "Courant number: dt = cfl * h / max(c + |v| + viscous signal speed)", "(0, 1]"),
+       quantity("max_dt", "1e30", units::time(), "upper bound on the time step", "> 0"),
+       quantity("max_volume_change", "0.2", units::dimensionless(),
+                "bound on a particle's relative volume change per step: dt * |div v| <= this", "(0, 1)"),
+       quantity("min_dt_fraction", "1e-6", units::dimensionless(),
+                "the run fails (exit 3) when dt falls below this fraction of the first step's dt"),
+       integer("max_steps", "100000000", "stop (status ok, reason max_steps) after this many steps", ">= 1"),
+       quantity("progress_interval", "\"2 s\"", units::time(),
+                "wall-clock seconds between progress lines [given in s]")}};
   return s;
 }
 
@@ -44,10 +33,10 @@ const BlockSpec& grid() {
   static const BlockSpec s{
       "grid",
       "The fixed Eulerian grid. Axisymmetric: x along the axis, y = radius (y_min = 0).",
-      {c("geometry", "\"planar\"", {"planar", "axisymmetric"}, "planar (unit depth) or axisymmetric (tori)"),
-       q("x_min", "", units::length(), "left edge"), q("x_max", "", units::length(), "right edge"),
-       q("y_min", "", units::length(), "bottom edge"), q("y_max", "", units::length(), "top edge"),
-       q("cell", "", units::length(), "square cell size h; the extents must be whole multiples of it")}};
+      {choice("geometry", "\"planar\"", {"planar", "axisymmetric"}, "planar (unit depth) or axisymmetric (tori)"),
+       quantity("x_min", "", units::length(), "left edge"), quantity("x_max", "", units::length(), "right edge"),
+       quantity("y_min", "", units::length(), "bottom edge"), quantity("y_max", "", units::length(), "top edge"),
+       quantity("cell", "", units::length(), "square cell size h; the extents must be whole multiples of it", "> 0")}};
   return s;
 }
 
@@ -55,25 +44,25 @@ const BlockSpec& numerics() {
   static const BlockSpec s{
       "numerics",
       "Scheme choices.",
-      {c("shape", "\"gimp\"", {"gimp", "linear"},
-         "shape functions: gimp = hats integrated over the particle domain (default); linear = point values"),
-       q("flip", "1.0", units::dimensionless(),
-         "particle-velocity blend: 1 = pure FLIP, 0 = pure PIC (smoothing); in [0, 1]"),
-       q("flip_in_shocks", "1.0", units::dimensionless(),
-         "blend used where the viscosity carries a large share of the stress (shock switch); in [0, 1]"),
-       q("shock_share", "0.1", units::dimensionless(),
-         "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)"),
-       c("smoothing_energy", "\"internal\"", {"internal", "ledger"},
-         "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the "
-         "ledger"),
-       b("time_centred_pressure", "true",
-         "use a half-step predictor pressure in force and work (second order in time); false = pressure at n"),
-       c("half_step_velocity", "\"grid\"", {"grid", "reprojected"},
-         "node velocity at n+1/2 for the stress, work, volume and positions: grid = v^n + dv/2, the node "
-         "update's midpoint; reprojected = v^n + P I dv/2, the midpoint of successive steps' projected "
-         "velocities (no O(dt h^2) time error, no FLIP transfer mismatch; one more gather and scatter)"),
-       q("max_domain_stretch", "1.0", units::dimensionless(),
-         "cap on a particle's domain half-width, in cells (GIMP)")}};
+      {choice("shape", "\"gimp\"", {"gimp", "linear"},
+              "shape functions: gimp = hats integrated over the particle domain (default); linear = point values"),
+       quantity("flip", "1.0", units::dimensionless(),
+                "particle-velocity blend: 1 = pure FLIP, 0 = pure PIC (smoothing)", "[0, 1]"),
+       quantity("flip_in_shocks", "1.0", units::dimensionless(),
+                "blend used where the viscosity carries a large share of the stress (shock switch)", "[0, 1]"),
+       quantity("shock_share", "0.1", units::dimensionless(),
+                "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)", "(0, 1]"),
+       choice("smoothing_energy", "\"internal\"", {"internal", "ledger"},
+              "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the "
+              "ledger"),
+       boolean("time_centred_pressure", "true",
+               "use a half-step predictor pressure in force and work (second order in time); false = pressure at n"),
+       choice("half_step_velocity", "\"grid\"", {"grid", "reprojected"},
+              "node velocity at n+1/2 for the stress, work, volume and positions: grid = v^n + dv/2, the node "
+              "update's midpoint; reprojected = v^n + P I dv/2, the midpoint of successive steps' projected "
+              "velocities (no O(dt h^2) time error, no FLIP transfer mismatch; one more gather and scatter)"),
+       quantity("max_domain_stretch", "1.0", units::dimensionless(),
+                "cap on a particle's domain half-width, in cells (GIMP)", "[0.25, 1]")}};
   return s;
 }
 
@@ -81,8 +70,8 @@ const BlockSpec& viscosity() {
   static const BlockSpec s{
       "viscosity",
       "Artificial viscosity, only in compression: q = linear c h rho |div v| + quadratic h^2 rho (div v)^2.",
-      {q("linear", "0.2", units::dimensionless(), "linear coefficient c_lin"),
-       q("quadratic", "2.0", units::dimensionless(), "quadratic coefficient c_quad")}};
+      {quantity("linear", "0.2", units::dimensionless(), "linear coefficient c_lin", ">= 0"),
+       quantity("quadratic", "2.0", units::dimensionless(), "quadratic coefficient c_quad", ">= 0")}};
   return s;
 }
 
@@ -92,17 +81,20 @@ const BlockSpec& boundaries() {
       "Per side: wall (reflecting; free slip unless given a Coulomb friction coefficient), symmetry (same as wall), "
       "axis (y_min of an axisymmetric grid), "
       "outflow (particles leaving are removed and booked in the ledger), piston (prescribed normal velocity).",
-      {c("x_min", "\"wall\"", kSideKinds, "left side"), c("x_max", "\"wall\"", kSideKinds, "right side"),
-       c("y_min", "\"wall\"", kSideKinds, "bottom side"), c("y_max", "\"wall\"", kSideKinds, "top side"),
-       q("x_min_velocity", "0", units::velocity(), "piston speed into the domain at x_min"),
-       q("x_max_velocity", "0", units::velocity(), "piston speed into the domain at x_max"),
-       q("y_min_velocity", "0", units::velocity(), "piston speed into the domain at y_min"),
-       q("y_max_velocity", "0", units::velocity(), "piston speed into the domain at y_max"),
-       q("x_min_friction", "0", units::dimensionless(), "wall at x_min: Coulomb friction coefficient (0 = free slip)"),
-       q("x_max_friction", "0", units::dimensionless(), "wall at x_max: Coulomb friction coefficient (0 = free slip)"),
-       q("y_min_friction", "0", units::dimensionless(), "wall at y_min: Coulomb friction coefficient (0 = free slip)"),
-       q("y_max_friction", "0", units::dimensionless(),
-         "wall at y_max: Coulomb friction coefficient (0 = free slip)")}};
+      {choice("x_min", "\"wall\"", kSideKinds, "left side"), choice("x_max", "\"wall\"", kSideKinds, "right side"),
+       choice("y_min", "\"wall\"", kSideKinds, "bottom side"), choice("y_max", "\"wall\"", kSideKinds, "top side"),
+       quantity("x_min_velocity", "0", units::velocity(), "piston speed into the domain at x_min"),
+       quantity("x_max_velocity", "0", units::velocity(), "piston speed into the domain at x_max"),
+       quantity("y_min_velocity", "0", units::velocity(), "piston speed into the domain at y_min"),
+       quantity("y_max_velocity", "0", units::velocity(), "piston speed into the domain at y_max"),
+       quantity("x_min_friction", "0", units::dimensionless(),
+                "wall at x_min: Coulomb friction coefficient (0 = free slip)", ">= 0"),
+       quantity("x_max_friction", "0", units::dimensionless(),
+                "wall at x_max: Coulomb friction coefficient (0 = free slip)", ">= 0"),
+       quantity("y_min_friction", "0", units::dimensionless(),
+                "wall at y_min: Coulomb friction coefficient (0 = free slip)", ">= 0"),
+       quantity("y_max_friction", "0", units::dimensionless(),
+                "wall at y_max: Coulomb friction coefficient (0 = free slip)", ">= 0")}};
   return s;
 }
 
@@ -110,9 +102,10 @@ const BlockSpec& output() {
   static const BlockSpec s{
       "output",
       "What the run writes besides summary.json (the final state is always written).",
-      {l("times", "[]", units::time(), "snapshot times (fields/*.h5)"),
-       q("interval", "0", units::time(), "also a snapshot every interval (0 = off)"),
-       i("history_interval", "10", "steps between history.csv rows (the first and last step are always written)")}};
+      {quantity_list("times", "[]", units::time(), "snapshot times (fields/*.h5)", ">= 0"),
+       quantity("interval", "0", units::time(), "also a snapshot every interval (0 = off)", ">= 0"),
+       integer("history_interval", "10", "steps between history.csv rows (the first and last step are always written)",
+               ">= 1")}};
   return s;
 }
 
@@ -121,7 +114,7 @@ const BlockSpec& material() {
       "materials",
       "A material: a name, an EOS sub-table [materials.eos] with its type and, for a solid, a strength sub-table "
       "[materials.strength] with its type (absent: a fluid, no stress deviator).",
-      {t("name", "", "material name, used by bodies")}};
+      {text("name", "", "material name, used by bodies")}};
   return s;
 }
 
@@ -130,27 +123,31 @@ const BlockSpec& body() {
       "bodies",
       "A region filled with particles of one material; later bodies replace earlier ones where they overlap. "
       "Give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy (none: E = 0).",
-      {t("material", "", "material name"), q("density", "", units::density(), "initial density"),
-       q("pressure", "0", units::pressure(), "initial pressure (E from the EOS)"),
-       q("specific_internal_energy", "0", units::specific_energy(), "initial E"),
-       q("total_internal_energy", "0", units::energy(),
-         "internal energy spread evenly per mass over the body (Sedov-type deposits; axisymmetric: whole torus)"),
-       l("velocity", "[0, 0]", units::velocity(), "initial velocity [u, w]"),
-       q("radial_velocity", "0", units::velocity(),
-         "added velocity along the direction from centre (negative: inward)"),
-       l("centre", "[0, 0]", units::length(), "centre for radial_velocity"),
-       i("particles_per_cell", "2", "particles per cell per direction (2 = 4 per cell at the quarter points)"),
-       q("perturbation", "0", units::dimensionless(), "random offset of each particle, fraction of its spacing"),
-       i("seed", "1", "random seed of the perturbation")}};
+      {text("material", "", "material name"), quantity("density", "", units::density(), "initial density", "> 0"),
+       quantity("pressure", "0", units::pressure(), "initial pressure (E from the EOS)", ">= 0"),
+       quantity("specific_internal_energy", "0", units::specific_energy(), "initial E", ">= 0"),
+       quantity("total_internal_energy", "0", units::energy(),
+                "internal energy spread evenly per mass over the body (Sedov-type deposits; axisymmetric: whole torus)",
+                ">= 0"),
+       quantity_list("velocity", "[0, 0]", units::velocity(), "initial velocity [u, w]"),
+       quantity("radial_velocity", "0", units::velocity(),
+                "added velocity along the direction from centre (negative: inward)"),
+       quantity_list("centre", "[0, 0]", units::length(), "centre for radial_velocity"),
+       integer("particles_per_cell", "2", "particles per cell per direction (2 = 4 per cell at the quarter points)",
+               "[1, 8]"),
+       quantity("perturbation", "0", units::dimensionless(), "random offset of each particle, fraction of its spacing",
+                "[0, 0.5)"),
+       integer("seed", "1", "random seed of the perturbation")}};
   return s;
 }
 
 const BlockSpec& rectangle() {
-  static const BlockSpec s{"bodies.shape (type = \"rectangle\")",
-                           "Axis-aligned rectangle.",
-                           {c("type", "", {"rectangle"}, "shape type"), q("x_min", "", units::length(), "left"),
-                            q("x_max", "", units::length(), "right"), q("y_min", "", units::length(), "bottom"),
-                            q("y_max", "", units::length(), "top")}};
+  static const BlockSpec s{
+      "bodies.shape (type = \"rectangle\")",
+      "Axis-aligned rectangle.",
+      {choice("type", "", {"rectangle"}, "shape type"), quantity("x_min", "", units::length(), "left"),
+       quantity("x_max", "", units::length(), "right"), quantity("y_min", "", units::length(), "bottom"),
+       quantity("y_max", "", units::length(), "top")}};
   return s;
 }
 
@@ -158,8 +155,9 @@ const BlockSpec& disc() {
   static const BlockSpec s{
       "bodies.shape (type = \"disc\")",
       "Disc or annulus (in axisymmetric geometry: a sphere or shell).",
-      {c("type", "", {"disc"}, "shape type"), l("centre", "[0, 0]", units::length(), "centre [x, y]"),
-       q("radius", "", units::length(), "outer radius"), q("inner_radius", "0", units::length(), "inner radius")}};
+      {choice("type", "", {"disc"}, "shape type"), quantity_list("centre", "[0, 0]", units::length(), "centre [x, y]"),
+       quantity("radius", "", units::length(), "outer radius (> inner_radius)", "> 0"),
+       quantity("inner_radius", "0", units::length(), "inner radius", ">= 0")}};
   return s;
 }
 
@@ -167,8 +165,8 @@ const BlockSpec& polygon() {
   static const BlockSpec s{
       "bodies.shape (type = \"polygon\")",
       "Simple polygon (even-odd rule).",
-      {c("type", "", {"polygon"}, "shape type"),
-       l("points", "", units::length(), "vertices as a flat list x0, y0, x1, y1, ... (at least 3)")}};
+      {choice("type", "", {"polygon"}, "shape type"),
+       quantity_list("points", "", units::length(), "vertices as a flat list x0, y0, x1, y1, ... (at least 3)")}};
   return s;
 }
 
@@ -177,8 +175,8 @@ const BlockSpec& gravity() {
       "body_force (type = \"gravity\")",
       "Uniform gravity: rho g in the momentum equation (node force sum_p S_ip m_p g; its work is booked as "
       "body_force_work). Axisymmetric: along the axis only.",
-      {c("type", "", {"gravity"}, "body-force model"),
-       l("acceleration", "", units::acceleration(), "g = [g_x, g_y] (e.g. [0, \"-9.81 m/s^2\"])")}};
+      {choice("type", "", {"gravity"}, "body-force model"),
+       quantity_list("acceleration", "", units::acceleration(), "g = [g_x, g_y] (e.g. [0, \"-9.81 m/s^2\"])")}};
   return s;
 }
 
@@ -189,14 +187,16 @@ const BlockSpec& manufactured_wave() {
       "isentropic ideal gas (verification/mms): g = Du/Dt + grad p / rho at each particle's label X. The scene must "
       "match it: ideal gas with this gamma, bodies at rest with this density and pressure, wall/axis sides on "
       "multiples of pi / k.",
-      {c("type", "", {"manufactured_wave"}, "body-force model"),
-       q("amplitude", "1e-4", units::length(), "A: displacement amplitude (the displacement peaks at 2 A)"),
-       q("angular_frequency", "6.283185307179586", units::rate(), "omega"),
-       q("wavenumber", "3.141592653589793", units::Dimension{-1, 0, 0, 0},
-         "k; the sides must lie on multiples of pi / k"),
-       q("gamma", "1.4", units::dimensionless(), "ratio of specific heats of the gas (must match the material)"),
-       q("density", "1.0", units::density(), "rho0 of the gas at rest (must match the bodies)"),
-       q("pressure", "1.0", units::pressure(), "p0 of the gas at rest (must match the bodies)")}};
+      {choice("type", "", {"manufactured_wave"}, "body-force model"),
+       quantity("amplitude", "1e-4", units::length(), "A: displacement amplitude (the displacement peaks at 2 A)",
+                ">= 0"),
+       quantity("angular_frequency", "6.283185307179586", units::rate(), "omega"),
+       quantity("wavenumber", "3.141592653589793", units::Dimension{-1, 0, 0, 0},
+                "k; the sides must lie on multiples of pi / k", "> 0"),
+       quantity("gamma", "1.4", units::dimensionless(), "ratio of specific heats of the gas (must match the material)",
+                "> 1"),
+       quantity("density", "1.0", units::density(), "rho0 of the gas at rest (must match the bodies)", "> 0"),
+       quantity("pressure", "1.0", units::pressure(), "p0 of the gas at rest (must match the bodies)", "> 0")}};
   return s;
 }
 
@@ -207,22 +207,25 @@ const BlockSpec& rod_impact() {
       "final profile (rod_profile.csv) and history (rod_history.csv); summary.json metrics.<name>. Can end the run "
       "once the rod is at rest or has left the wall (checked after arrest, i.e. once its momentum towards the wall "
       "is no longer positive).",
-      {c("type", "", {"rod_impact"}, "monitor type"),
-       t("name", "\"\"", "key under summary.json metrics (default: the type)"),
-       t("material", "\"\"", "material whose particles form the rod (empty: all particles)"),
-       c("wall", "\"x_min\"", {"x_min", "x_max", "y_min", "y_max"}, "side of the grid the rod hits (a wall)"),
-       c("stop", "\"rest_or_rebound\"", {"rest_or_rebound", "never"},
-         "end the run when the rod is at rest (kinetic energy < rest_fraction of the initial) or has left the wall "
-         "(moving away with a gap of half a cell), plus averaging_time; never: run to end_time"),
-       q("rest_fraction", "0.01", units::dimensionless(), "kinetic-energy fraction below which the rod is at rest"),
-       q("averaging_time", "0", units::time(),
-         "after the stop criterion, run this long and report the time-averaged length (elastic ringing)"),
-       c("average_over", "\"time\"", {"time", "ringing_period"},
-         "time: average over averaging_time; ringing_period: over one full period of the rod's elastic ringing "
-         "against the wall (until its momentum towards the wall has turned positive and back), at least "
-         "averaging_time (a rod that left the wall: averaging_time)"),
-       q("face_band", "2", units::dimensionless(),
-         "particles whose domain reaches within this many cells of the wall form the impact face")}};
+      {choice("type", "", {"rod_impact"}, "monitor type"),
+       text("name", "\"\"", "key under summary.json metrics (default: the type)"),
+       text("material", "\"\"", "material whose particles form the rod (empty: all particles)"),
+       choice("wall", "\"x_min\"", {"x_min", "x_max", "y_min", "y_max"}, "side of the grid the rod hits (a wall)"),
+       choice(
+           "stop", "\"rest_or_rebound\"", {"rest_or_rebound", "never"},
+           "end the run when the rod is at rest (kinetic energy < rest_fraction of the initial) or has left the wall "
+           "(moving away with a gap of half a cell), plus averaging_time; never: run to end_time"),
+       quantity("rest_fraction", "0.01", units::dimensionless(),
+                "kinetic-energy fraction below which the rod is at rest", "(0, 1)"),
+       quantity("averaging_time", "0", units::time(),
+                "after the stop criterion, run this long and report the time-averaged length (elastic ringing)",
+                ">= 0"),
+       choice("average_over", "\"time\"", {"time", "ringing_period"},
+              "time: average over averaging_time; ringing_period: over one full period of the rod's elastic ringing "
+              "against the wall (until its momentum towards the wall has turned positive and back), at least "
+              "averaging_time (a rod that left the wall: averaging_time)"),
+       quantity("face_band", "2", units::dimensionless(),
+                "particles whose domain reaches within this many cells of the wall form the impact face", ">= 0")}};
   return s;
 }
 
@@ -234,19 +237,21 @@ const BlockSpec& contact() {
       "of their interface comes from the bodies' mass gradients and approaching normal velocities are made "
       "equal (momentum-conserving), "
       "so bodies can slide and separate. Absent: all bodies share one velocity field (they stick).",
-      {q("friction", "0", units::dimensionless(),
-         "Coulomb coefficient between bodies (0 = free slip): the tangential velocity change is at most "
-         "friction * the normal one"),
-       b("gap_check", "true",
-         "act only where the bodies' particle domains touch or will touch within the step (the gap along the "
-         "normal, from the particles at the node); false: wherever two bodies reach one node, i.e. up to about "
-         "a cell apart"),
-       q("gap_tolerance", "0.01", units::dimensionless(),
-         "with gap_check: a gap below this many cells counts as touching (1e-2 keeps a pressed contact from "
-         "flickering; approaching bodies meet that much early)"),
-       c("heat", "\"internal\"", {"internal", "ledger"},
-         "internal: the kinetic energy the contact removes is given to the particles at the contact nodes as "
-         "internal energy (total energy conserved); ledger: booked as contact_work instead")}};
+      {quantity("friction", "0", units::dimensionless(),
+                "Coulomb coefficient between bodies (0 = free slip): the tangential velocity change is at most "
+                "friction * the normal one",
+                ">= 0"),
+       boolean("gap_check", "true",
+               "act only where the bodies' particle domains touch or will touch within the step (the gap along the "
+               "normal, from the particles at the node); false: wherever two bodies reach one node, i.e. up to about "
+               "a cell apart"),
+       quantity("gap_tolerance", "0.01", units::dimensionless(),
+                "with gap_check: a gap below this many cells counts as touching (1e-2 keeps a pressed contact from "
+                "flickering; approaching bodies meet that much early)",
+                "[0, 1]"),
+       choice("heat", "\"internal\"", {"internal", "ledger"},
+              "internal: the kinetic energy the contact removes is given to the particles at the contact nodes as "
+              "internal energy (total energy conserved); ledger: booked as contact_work instead")}};
   return s;
 }
 

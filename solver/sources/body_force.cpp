@@ -66,12 +66,7 @@ std::string str(double v) {
 /// normal displacement vanishes (multiples of pi / k). Anything else would make the comparison
 /// meaningless, so it is an input error, not a silent mismatch.
 void check_manufactured_scene(const scene::Scene& s, const ManufacturedWaveParameters& p) {
-  const scene::Block& b = s.body_force;
-  if (!(p.amplitude >= 0)) b.fail("amplitude", "must be >= 0");
-  if (!(p.wavenumber > 0)) b.fail("wavenumber", "must be positive");
-  if (!(p.gamma > 1)) b.fail("gamma", "must be greater than 1");
-  if (!(p.density > 0)) b.fail("density", "must be positive");
-  if (!(p.pressure > 0)) b.fail("pressure", "must be positive");
+  const scene::Block& b = s.body_force;  // the keys' own ranges are declared in scene_specs.cpp
   for (std::size_t m = 0; m < s.eos_blocks.size(); ++m) {
     const auto& eos = s.eos_blocks[m];
     if (eos.text("type") != "ideal_gas" || !same(eos.real("gamma"), p.gamma))

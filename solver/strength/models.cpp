@@ -6,12 +6,8 @@
 namespace inchm {
 namespace {
 
-using scene::KeyKind;
 using scene::KeySpec;
-
-KeySpec quantity(std::string name, std::string def, units::Dimension d, std::string doc) {
-  return {std::move(name), KeyKind::Quantity, std::move(def), d, std::move(doc), {}};
-}
+using scene::key::quantity;
 
 const units::Dimension kPerPressure{1, -1, 2, 0};
 const units::Dimension kPerKelvin{0, 0, 0, -1};
@@ -23,15 +19,13 @@ const units::Dimension kPerKelvin{0, 0, 0, -1};
 const scene::BlockSpec& IdealElastoplastic::spec() {
   static const scene::BlockSpec s = strength_keys::model_spec(
       "ideal_elastoplastic", "Ideal elastoplastic (the paper's model, M13): Y = Y0, G = G0; von Mises radial return.",
-      {quantity("yield_strength", "", units::pressure(), "Y0 (e.g. \"0.7 GPa\")")});
+      {quantity("yield_strength", "", units::pressure(), "Y0 (e.g. \"0.7 GPa\")", ">= 0")});
   return s;
 }
 
 std::unique_ptr<StrengthModel> IdealElastoplastic::make(const scene::Block& block, const Eos& eos) {
   const auto common = strength_keys::read_common(block, eos);
-  const double y = block.real("yield_strength");
-  if (!(y >= 0.0)) block.fail("yield_strength", "must be >= 0");
-  return std::make_unique<IdealElastoplastic>(common, y);
+  return std::make_unique<IdealElastoplastic>(common, block.real("yield_strength"));
 }
 
 void IdealElastoplastic::evaluate(const StrengthBatch& b) const {
@@ -48,12 +42,13 @@ void IdealElastoplastic::evaluate(const StrengthBatch& b) const {
 const scene::BlockSpec& JohnsonCook::spec() {
   static const scene::BlockSpec s = [] {
     std::vector<KeySpec> own{
-        quantity("yield_strength", "", units::pressure(), "A: yield stress at zero plastic strain"),
-        quantity("hardening_modulus", "0", units::pressure(), "B in (A + B eps_p^n)"),
-        quantity("hardening_exponent", "1", units::dimensionless(), "n in (A + B eps_p^n)"),
-        quantity("strain_rate_coefficient", "0", units::dimensionless(), "C in (1 + C ln(epsdot_p / epsdot_0))"),
-        quantity("reference_strain_rate", "\"1 1/s\"", units::rate(), "epsdot_0"),
-        quantity("thermal_softening_exponent", "1", units::dimensionless(), "m in (1 - T*^m)")};
+        quantity("yield_strength", "", units::pressure(), "A: yield stress at zero plastic strain", ">= 0"),
+        quantity("hardening_modulus", "0", units::pressure(), "B in (A + B eps_p^n)", ">= 0"),
+        quantity("hardening_exponent", "1", units::dimensionless(), "n in (A + B eps_p^n)", "> 0"),
+        quantity("strain_rate_coefficient", "0", units::dimensionless(), "C in (1 + C ln(epsdot_p / epsdot_0))",
+                 ">= 0"),
+        quantity("reference_strain_rate", "\"1 1/s\"", units::rate(), "epsdot_0", "> 0"),
+        quantity("thermal_softening_exponent", "1", units::dimensionless(), "m in (1 - T*^m)", "> 0")};
     for (auto& k : strength_keys::thermal_keys()) own.push_back(std::move(k));
     return strength_keys::model_spec("johnson_cook",
                                      "Johnson-Cook: Y = (A + B eps_p^n)(1 + C ln max(epsdot_p/epsdot_0, 1))(1 - T*^m), "
@@ -72,12 +67,6 @@ std::unique_ptr<StrengthModel> JohnsonCook::make(const scene::Block& block, cons
   p.c = block.real("strain_rate_coefficient");
   p.reference_rate = block.real("reference_strain_rate");
   p.m = block.real("thermal_softening_exponent");
-  if (!(p.a >= 0.0)) block.fail("yield_strength", "must be >= 0");
-  if (!(p.b >= 0.0)) block.fail("hardening_modulus", "must be >= 0");
-  if (!(p.n > 0.0)) block.fail("hardening_exponent", "must be positive");
-  if (!(p.c >= 0.0)) block.fail("strain_rate_coefficient", "must be >= 0");
-  if (!(p.reference_rate > 0.0)) block.fail("reference_strain_rate", "must be positive");
-  if (!(p.m > 0.0)) block.fail("thermal_softening_exponent", "must be positive");
   p.thermal = strength_keys::read_thermal(block);
   return std::make_unique<JohnsonCook>(common, p);
 }
@@ -108,11 +97,12 @@ void JohnsonCook::evaluate(const StrengthBatch& b) const {
 const scene::BlockSpec& SteinbergGuinan::spec() {
   static const scene::BlockSpec s = [] {
     std::vector<KeySpec> own{
-        quantity("yield_strength", "", units::pressure(), "Y0"),
-        quantity("max_yield_strength", "", units::pressure(), "Y_max: cap of the work-hardened Y0 (1 + beta eps)^n"),
-        quantity("hardening_coefficient", "0", units::dimensionless(), "beta"),
-        quantity("hardening_exponent", "1", units::dimensionless(), "n"),
-        quantity("initial_plastic_strain", "0", units::dimensionless(), "eps_i"),
+        quantity("yield_strength", "", units::pressure(), "Y0", ">= 0"),
+        quantity("max_yield_strength", "", units::pressure(),
+                 "Y_max: cap of the work-hardened Y0 (1 + beta eps)^n (>= yield_strength)"),
+        quantity("hardening_coefficient", "0", units::dimensionless(), "beta", ">= 0"),
+        quantity("hardening_exponent", "1", units::dimensionless(), "n", "> 0"),
+        quantity("initial_plastic_strain", "0", units::dimensionless(), "eps_i", ">= 0"),
         quantity("pressure_coefficient", "0", kPerPressure, "A_G = G'_P / G0 (e.g. \"2.83 1/Mbar\")"),
         quantity("temperature_coefficient", "0", kPerKelvin,
                  "B_G = G'_T / G0 (negative: softening; e.g. -3.8e-4 [1/K])")};
@@ -136,11 +126,7 @@ std::unique_ptr<StrengthModel> SteinbergGuinan::make(const scene::Block& block, 
   p.eps_i = block.real("initial_plastic_strain");
   p.a_g = block.real("pressure_coefficient");
   p.b_g = block.real("temperature_coefficient");
-  if (!(p.y0 >= 0.0)) block.fail("yield_strength", "must be >= 0");
   if (!(p.y_max >= p.y0)) block.fail("max_yield_strength", "must be >= yield_strength");
-  if (!(p.beta >= 0.0)) block.fail("hardening_coefficient", "must be >= 0");
-  if (!(p.n > 0.0)) block.fail("hardening_exponent", "must be positive");
-  if (!(p.eps_i >= 0.0)) block.fail("initial_plastic_strain", "must be >= 0");
   p.rho0 = eos.reference_density();
   if (!(p.rho0 > 0.0))
     block.fail("type", "steinberg_guinan needs an EOS with a reference density rho0 (e.g. mie_gruneisen); \"" +

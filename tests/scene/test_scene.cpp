@@ -117,6 +117,17 @@ TEST(SceneOverrides, SetAppliesValuesWithUnitsAndRejectsUnknownKeys) {
   EXPECT_NE(error_of(kMinimal, {"bodies.5.density=1"}).find("not an index"), std::string::npos);
 }
 
+TEST(SceneErrors, RelationsBetweenKeysAreStillChecked) {
+  EXPECT_NE(error_of(kMinimal, {"grid.x_max=-1"}).find("key 'grid.x_max': must be greater than x_min"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"bodies.0.specific_internal_energy=2"}).find("give at most one non-zero value"),
+            std::string::npos);
+  const std::string disc =
+      error_of(replace(kMinimal, "type = \"rectangle\"\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.1",
+                       "type = \"disc\"\nradius = 0.1\ninner_radius = 0.2"));
+  EXPECT_NE(disc.find("must be greater than inner_radius"), std::string::npos) << disc;
+}
+
 TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
   const auto s = testing::scene_from_text(kMinimal);
   Simulation sim(s);

@@ -155,7 +155,7 @@ TEST(StrengthModels, SceneErrorsNameTheKey) {
             std::string::npos);
   const std::string both = error_of(steel_scene(std::string(kIdeal) + "\nshear_modulus = \"80 GPa\""));
   EXPECT_NE(both.find("not both"), std::string::npos) << both;
-  EXPECT_NE(error_of(steel_scene(kIdeal), {"materials.0.strength.poisson_ratio=0.6"}).find("(0, 0.5)"),
+  EXPECT_NE(error_of(steel_scene(kIdeal), {"materials.0.strength.poisson_ratio=0.6"}).find("[0, 0.5)"),
             std::string::npos);
   EXPECT_NE(error_of(steel_scene("type = \"von_mises\"")).find("unknown strength model"), std::string::npos);
   EXPECT_NE(error_of(steel_scene(std::string(kIdeal) + "\nsurprise = 1")).find("surprise"), std::string::npos);
