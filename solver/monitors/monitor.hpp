@@ -7,8 +7,10 @@
 /// Monitors only read the simulation; they never change the physics of a step.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/json.hpp"
@@ -18,6 +20,7 @@ namespace inchm {
 class Simulation;
 namespace scene {
 struct Scene;
+struct BlockSpec;
 class Block;
 }  // namespace scene
 
@@ -36,6 +39,16 @@ class Monitor {
   virtual void write_files(const std::filesystem::path& out_dir) const = 0;
   virtual const std::string& name() const = 0;
 };
+
+struct MonitorEntry {
+  const scene::BlockSpec* spec;
+  /// Build from the validated block; `name` is its key under summary.json metrics.
+  std::function<std::unique_ptr<Monitor>(const scene::Block&, const scene::Scene&, const Simulation&, std::string name)>
+      make;
+};
+
+/// The monitor registry: [[monitors]] type -> keys and factory (adding a monitor is one line there).
+const std::vector<std::pair<std::string, MonitorEntry>>& monitor_registry();
 
 /// The monitors of a scene's [[monitors]] tables, in order.
 std::vector<std::unique_ptr<Monitor>> make_monitors(const scene::Scene& scene, const Simulation& sim);

@@ -1,13 +1,19 @@
 /// @file monitors.cpp
-/// @brief The monitor registry: [[monitors]] type -> implementation.
+/// @brief The monitor registry: [[monitors]] type -> keys and implementation.
 
 #include "monitors/monitor.hpp"
+#include "monitors/rod_impact.hpp"
+#include "scene/registry.hpp"
 #include "scene/scene.hpp"
 
 namespace inchm {
 
-std::unique_ptr<Monitor> make_rod_impact(const scene::Block& b, const scene::Scene& scene, const Simulation& sim,
-                                         std::string name);
+const scene::Registry<MonitorEntry>& monitor_registry() {
+  static const scene::Registry<MonitorEntry> registry{
+      {"rod_impact", {&rod_impact_spec(), &make_rod_impact}},
+  };
+  return registry;
+}
 
 std::vector<std::unique_ptr<Monitor>> make_monitors(const scene::Scene& scene, const Simulation& sim) {
   std::vector<std::unique_ptr<Monitor>> out;
@@ -16,8 +22,8 @@ std::vector<std::unique_ptr<Monitor>> make_monitors(const scene::Scene& scene, c
     if (name.empty()) name = b.text("type");
     for (const auto& m : out)
       if (m->name() == name) b.fail("name", "two monitors are called '" + name + "'");
-    // Only one type so far; the choice key of the spec rejects any other.
-    out.push_back(make_rod_impact(b, scene, sim, name));
+    // The scene loader has read the block with its type's keys, so the type is registered.
+    out.push_back(scene::find_entry(monitor_registry(), b.text("type"))->make(b, scene, sim, std::move(name)));
   }
   return out;
 }

@@ -41,8 +41,8 @@
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "monitors/monitor.hpp"
+#include "monitors/rod_impact.hpp"
 #include "scene/scene.hpp"
-#include "scene/scene_specs.hpp"
 #include "sim/simulation.hpp"
 
 namespace inchm {
@@ -294,6 +294,36 @@ class RodImpact final : public Monitor {
 };
 
 }  // namespace
+
+const scene::BlockSpec& rod_impact_spec() {
+  using scene::key::choice, scene::key::quantity, scene::key::text;
+  static const scene::BlockSpec s{
+      "monitors (type = \"rod_impact\")",
+      "A rod hitting a rigid wall (Taylor test): length along the wall normal, impact-face radius, time of arrest, "
+      "final profile (rod_profile.csv) and history (rod_history.csv); summary.json metrics.<name>. Can end the run "
+      "once the rod is at rest or has left the wall (checked after arrest, i.e. once its momentum towards the wall "
+      "is no longer positive).",
+      {choice("type", "", {"rod_impact"}, "monitor type"),
+       text("name", "\"\"", "key under summary.json metrics (default: the type)"),
+       text("material", "\"\"", "material whose particles form the rod (empty: all particles)"),
+       choice("wall", "\"x_min\"", {"x_min", "x_max", "y_min", "y_max"}, "side of the grid the rod hits (a wall)"),
+       choice(
+           "stop", "\"rest_or_rebound\"", {"rest_or_rebound", "never"},
+           "end the run when the rod is at rest (kinetic energy < rest_fraction of the initial) or has left the wall "
+           "(moving away with a gap of half a cell), plus averaging_time; never: run to end_time"),
+       quantity("rest_fraction", "0.01", units::dimensionless(),
+                "kinetic-energy fraction below which the rod is at rest", "(0, 1)"),
+       quantity("averaging_time", "0", units::time(),
+                "after the stop criterion, run this long and report the time-averaged length (elastic ringing)",
+                ">= 0"),
+       choice("average_over", "\"time\"", {"time", "ringing_period"},
+              "time: average over averaging_time; ringing_period: over one full period of the rod's elastic ringing "
+              "against the wall (until its momentum towards the wall has turned positive and back), at least "
+              "averaging_time (a rod that left the wall: averaging_time)"),
+       quantity("face_band", "2", units::dimensionless(),
+                "particles whose domain reaches within this many cells of the wall form the impact face", ">= 0")}};
+  return s;
+}
 
 std::unique_ptr<Monitor> make_rod_impact(const scene::Block& b, const scene::Scene& scene, const Simulation& sim,
                                          std::string name) {

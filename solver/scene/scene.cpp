@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "eos/eos.hpp"
+#include "monitors/monitor.hpp"
+#include "scene/registry.hpp"
 #include "scene/scene_specs.hpp"
 #include "sources/body_force.hpp"
 #include "strength/strength.hpp"
@@ -118,24 +120,30 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
   return r;
 }
 
+/// The entry of `registry` that `table`'s `type` names; `what` says what kind of model it is in
+/// the error ("EOS type", "strength model").
+template <class Entry>
+const Entry& registered_type(const toml::table& table, const Registry<Entry>& registry, const std::string& type_path,
+                             const std::string& what, const std::string& file) {
+  const toml::node* type = table.get("type");
+  if (!type || !type->is_string()) throw InputError(where_of(table, file), "'" + type_path + "' is required");
+  const std::string name = type->as_string()->get();
+  const Entry* entry = find_entry(registry, name);
+  if (!entry)
+    throw InputError(where_of(*type, file),
+                     "unknown " + what + " \"" + name + "\" (known: " + registered_names(registry) + ")");
+  return *entry;
+}
+
 /// The optional [materials.strength] sub-table: a model from the strength registry, validated
 /// now (with the material's EOS, which gives K = rho0 c0^2 and rho0), not at run time.
 std::optional<Block> read_strength(const toml::table& material, const std::string& path, const std::string& file,
                                    const Eos& eos) {
   if (!material.get("strength")) return std::nullopt;
   const auto& table = sub_table(material, "strength", path, file);
-  const toml::node* type = table.get("type");
-  if (!type || !type->is_string()) throw InputError(where_of(table, file), "'" + path + ".strength.type' is required");
-  const std::string name = type->as_string()->get();
-  const auto& reg = strength_registry();
-  auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == name; });
-  if (it == reg.end()) {
-    std::string known;
-    for (const auto& e : reg) known += " \"" + e.first + "\"";
-    throw InputError(where_of(*type, file), "unknown strength model \"" + name + "\" (known:" + known + ")");
-  }
-  Block block = read_block(table, *it->second.spec, file, path + ".strength");
-  it->second.make(block, eos);
+  const auto& entry = registered_type(table, strength_registry(), path + ".strength.type", "strength model", file);
+  Block block = read_block(table, *entry.spec, file, path + ".strength");
+  entry.make(block, eos);
   return block;
 }
 
@@ -299,18 +307,9 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     if (std::find(s.material_names.begin(), s.material_names.end(), name) != s.material_names.end())
       mb.fail("name", "duplicate material name '" + name + "'");
     const auto& eos_table = sub_table(t, "eos", path, file);
-    const toml::node* type = eos_table.get("type");
-    if (!type || !type->is_string()) throw InputError(where_of(eos_table, file), "'" + path + ".eos.type' is required");
-    const std::string eos_name = type->as_string()->get();
-    const auto& reg = eos_registry();
-    auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_name; });
-    if (it == reg.end()) {
-      std::string known_eos;
-      for (const auto& e : reg) known_eos += " \"" + e.first + "\"";
-      throw InputError(where_of(*type, file), "unknown EOS type \"" + eos_name + "\" (known:" + known_eos + ")");
-    }
-    s.eos_blocks.push_back(read_block(eos_table, *it->second.spec, file, path + ".eos"));
-    const auto eos = it->second.make(s.eos_blocks.back());  // validate parameters now, not at run time
+    const auto& entry = registered_type(eos_table, eos_registry(), path + ".eos.type", "EOS type", file);
+    s.eos_blocks.push_back(read_block(eos_table, *entry.spec, file, path + ".eos"));
+    const auto eos = entry.make(s.eos_blocks.back());  // validate parameters now, not at run time
     s.strength_blocks.push_back(read_strength(t, path, file, *eos));
     s.material_names.push_back(name);
     s.material_blocks.push_back(std::move(mb));
@@ -389,18 +388,16 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
                            std::to_string(s.bodies.size()));
   }
 
-  // Monitors (optional): [[monitors]] tables, each with its type's keys.
+  // Monitors (optional): [[monitors]] tables, each with the keys of its type (monitor_registry()).
   if (const toml::node* mons = root.get("monitors")) {
     if (!mons->is_array_of_tables())
       throw InputError(where_of(*mons, file), "'monitors' must be an array of tables [[monitors]]");
     const auto& arr = *mons->as_array();
     for (std::size_t k = 0; k < arr.size(); ++k) {
       const auto& t = *arr.get(k)->as_table();
-      const toml::node* type = t.get("type");
-      if (!type || !type->is_string() || type->as_string()->get() != "rod_impact")
-        throw InputError(where_of(type ? *type : static_cast<const toml::node&>(t), file),
-                         "'monitors.type' must be \"rod_impact\"");
-      s.monitor_blocks.push_back(read_block(t, specs::rod_impact(), file, "monitors." + std::to_string(k)));
+      const std::string path = "monitors." + std::to_string(k);
+      const auto& monitor = registered_type(t, monitor_registry(), path + ".type", "monitor type", file);
+      s.monitor_blocks.push_back(read_block(t, *monitor.spec, file, path));
     }
   }
   return s;
@@ -455,7 +452,7 @@ std::string scene_reference_markdown() {
   for (const BlockSpec* b : {&specs::gravity(), &specs::manufactured_wave()}) os << block_reference_markdown(*b);
   os << "\n## Monitors\n\nMeasurements during the run: `[[monitors]]` tables; their numbers go to summary.json "
         "`metrics`.\n\n";
-  os << block_reference_markdown(specs::rod_impact());
+  for (const auto& [name, entry] : monitor_registry()) os << block_reference_markdown(*entry.spec);
   os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they "
         "touch).\n\n";
   os << block_reference_markdown(specs::contact());

@@ -19,7 +19,6 @@ const BlockSpec& disc();
 const BlockSpec& polygon();
 const BlockSpec& gravity();
 const BlockSpec& manufactured_wave();
-const BlockSpec& rod_impact();
 const BlockSpec& contact();
 
 }  // namespace inchm::scene::specs

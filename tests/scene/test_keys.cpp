@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "eos/eos.hpp"
+#include "monitors/monitor.hpp"
 #include "scene/scene_specs.hpp"
 #include "strength/strength.hpp"
 #include "support/scene_fixture.hpp"
@@ -116,12 +117,12 @@ TEST(KeyRangeErrors, UnitsAndListElements) {
 std::vector<const scene::BlockSpec*> all_specs() {
   namespace s = scene::specs;
   std::vector<const scene::BlockSpec*> out;
-  for (auto spec :
-       {&s::run, &s::grid, &s::numerics, &s::viscosity, &s::boundaries, &s::output, &s::material, &s::body,
-        &s::rectangle, &s::disc, &s::polygon, &s::gravity, &s::manufactured_wave, &s::contact, &s::rod_impact})
+  for (auto spec : {&s::run, &s::grid, &s::numerics, &s::viscosity, &s::boundaries, &s::output, &s::material, &s::body,
+                    &s::rectangle, &s::disc, &s::polygon, &s::gravity, &s::manufactured_wave, &s::contact})
     out.push_back(&spec());
   for (const auto& [name, e] : eos_registry()) out.push_back(e.spec);
   for (const auto& [name, e] : strength_registry()) out.push_back(e.spec);
+  for (const auto& [name, e] : monitor_registry()) out.push_back(e.spec);
   return out;
 }
 
