@@ -135,15 +135,15 @@ const Entry& registered_type(const toml::table& table, const Registry<Entry>& re
   return *entry;
 }
 
-/// The optional [materials.strength] sub-table: a model from the strength registry, validated
-/// now (with the material's EOS, which gives K = rho0 c0^2 and rho0), not at run time.
+/// The optional [materials.strength] sub-table: a model from the strength registry, built (and
+/// so validated, with the material's EOS, which gives K = rho0 c0^2 and rho0) into `models`.
 std::optional<Block> read_strength(const toml::table& material, const std::string& path, const std::string& file,
-                                   const Eos& eos) {
+                                   MaterialModels& models) {
   if (!material.get("strength")) return std::nullopt;
   const auto& table = sub_table(material, "strength", path, file);
   const auto& entry = registered_type(table, strength_registry(), path + ".strength.type", "strength model", file);
   Block block = read_block(table, *entry.spec, file, path + ".strength");
-  entry.make(block, eos);
+  models.strength = entry.make(block, *models.eos);
   return block;
 }
 
@@ -309,8 +309,10 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     const auto& eos_table = sub_table(t, "eos", path, file);
     const auto& entry = registered_type(eos_table, eos_registry(), path + ".eos.type", "EOS type", file);
     s.eos_blocks.push_back(read_block(eos_table, *entry.spec, file, path + ".eos"));
-    const auto eos = entry.make(s.eos_blocks.back());  // validate parameters now, not at run time
-    s.strength_blocks.push_back(read_strength(t, path, file, *eos));
+    // Built once, here (building validates the parameters); every Simulation of the scene shares them.
+    MaterialModels models{entry.make(s.eos_blocks.back()), nullptr};
+    s.strength_blocks.push_back(read_strength(t, path, file, models));
+    s.material_models.push_back(std::move(models));
     s.material_names.push_back(name);
     s.material_blocks.push_back(std::move(mb));
   }

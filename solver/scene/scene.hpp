@@ -17,6 +17,11 @@
 #include "scene/block.hpp"
 #include "shape/shape_functions.hpp"
 
+namespace inchm {
+class Eos;
+class StrengthModel;
+}  // namespace inchm
+
 namespace inchm::scene {
 
 enum class BoundaryKind { Wall, Symmetry, Axis, Outflow, Piston };
@@ -54,6 +59,13 @@ struct BodySetting {
   long seed = 1;
 };
 
+/// A material's models, built once while the scene is read (building them validates their keys
+/// against each other) and shared by every Simulation of the scene; they hold no state.
+struct MaterialModels {
+  std::shared_ptr<const Eos> eos;
+  std::shared_ptr<const StrengthModel> strength;  ///< null: no strength (a fluid)
+};
+
 struct Scene {
   std::string file;
   // Validated blocks, kept for the effective scene.
@@ -74,6 +86,7 @@ struct Scene {
   ShapeKind shape = ShapeKind::Gimp;
   std::array<BoundarySetting, 4> sides{};
   std::vector<std::string> material_names;
+  std::vector<MaterialModels> material_models;  ///< per material, as material_names
   std::vector<BodySetting> bodies;
 
   const BoundarySetting& side(Side s) const { return sides[static_cast<int>(s)]; }

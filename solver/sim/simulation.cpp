@@ -30,17 +30,11 @@ Simulation::Simulation(const scene::Scene& scene)
   settings.max_dt = scene.run.real("max_dt");
   settings.max_volume_change = scene.run.real("max_volume_change");
 
-  const auto& reg = eos_registry();
+  // The models were built (and validated) once by the scene loader; every Simulation shares them.
   for (std::size_t k = 0; k < scene.material_names.size(); ++k) {
-    const auto& eos_block = scene.eos_blocks[k];
-    auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_block.text("type"); });
-    materials.push_back({scene.material_names[k], it->second.make(eos_block), {}});
-    if (const auto& sb = scene.strength_blocks[k]) {
-      const auto& sreg = strength_registry();
-      auto st = std::find_if(sreg.begin(), sreg.end(), [&](const auto& e) { return e.first == sb->text("type"); });
-      materials.back().strength = st->second.make(*sb, *materials.back().eos);
-      particles.has_strength = true;  // the deviator fields are allocated from here on
-    }
+    const auto& models = scene.material_models[k];
+    materials.push_back({scene.material_names[k], models.eos, {}, models.strength});
+    if (models.strength) particles.has_strength = true;  // the deviator fields are allocated from here on
   }
   if (scene.contact) {
     settings.contact = true;

@@ -23,9 +23,9 @@ namespace inchm {
 
 struct Material {
   std::string name;
-  std::unique_ptr<Eos> eos;
-  std::vector<std::int32_t> particles;      ///< indices of this material's particles (for batched calls)
-  std::unique_ptr<StrengthModel> strength;  ///< [materials.strength]; null: no strength (a fluid)
+  std::shared_ptr<const Eos> eos;                 ///< shared with the scene (Scene::material_models)
+  std::vector<std::int32_t> particles;            ///< indices of this material's particles (for batched calls)
+  std::shared_ptr<const StrengthModel> strength;  ///< [materials.strength]; null: no strength (a fluid)
 };
 
 /// Scheme settings resolved from the scene.

@@ -117,6 +117,18 @@ TEST(SceneOverrides, SetAppliesValuesWithUnitsAndRejectsUnknownKeys) {
   EXPECT_NE(error_of(kMinimal, {"bodies.5.density=1"}).find("not an index"), std::string::npos);
 }
 
+TEST(SceneModels, BuiltOnceByTheLoaderAndSharedWithEverySimulation) {
+  const auto s = testing::scene_from_text(kMinimal);
+  ASSERT_EQ(s.material_models.size(), 1u);
+  ASSERT_TRUE(s.material_models[0].eos);
+  EXPECT_EQ(s.material_models[0].eos->name(), "ideal_gas");
+  EXPECT_FALSE(s.material_models[0].strength);
+  Simulation a(s), b(s);
+  EXPECT_EQ(a.materials[0].eos.get(), s.material_models[0].eos.get());
+  EXPECT_EQ(b.materials[0].eos.get(), s.material_models[0].eos.get());
+  EXPECT_FALSE(a.materials[0].strength);
+}
+
 TEST(SceneErrors, RelationsBetweenKeysAreStillChecked) {
   EXPECT_NE(error_of(kMinimal, {"grid.x_max=-1"}).find("key 'grid.x_max': must be greater than x_min"),
             std::string::npos);

@@ -69,6 +69,7 @@ TEST(StrengthModels, ShearModulusFromPoissonRatioAndTheEosBulkModulus) {
   const auto s = testing::scene_from_text(steel_scene(kIdeal));
   Simulation sim(s);
   ASSERT_TRUE(sim.materials[0].strength);
+  EXPECT_EQ(sim.materials[0].strength.get(), s.material_models[0].strength.get());  // built once, by the loader
   // G = 3 K (1 - 2 nu) / (2 (1 + nu)), K = rho0 c0^2 = 1.71199865 (171.2 GPa): 88.27 GPa.
   EXPECT_NEAR(sim.materials[0].strength->shear_modulus0(), 0.8827493039062501, 1e-15);
   const auto o = eval(*sim.materials[0].strength, 8.0, 0.01, 0.1, 0.3, 1.0);
