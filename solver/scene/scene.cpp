@@ -14,12 +14,14 @@
 namespace inchm::scene {
 namespace {
 
+/// Where a TOML node was read (a --set value carries its own source name).
 SourceLocation where_of(const toml::node& node, const std::string& file) {
   const auto& src = node.source();
   return {src.path ? std::string(*src.path) : file, static_cast<int>(src.begin.line),
           static_cast<int>(src.begin.column)};
 }
 
+/// The required sub-table `path.key` (e.g. a material's [materials.eos]).
 const toml::table& sub_table(const toml::table& parent, const std::string& key, const std::string& path,
                              const std::string& file) {
   const toml::node* node = parent.get(key);
@@ -76,36 +78,45 @@ void apply_override(toml::table& root, const std::string& text) {
   tbl->insert_or_assign(parts.back(), *parsed.get("v"));
 }
 
-Region read_region(const toml::table& t, const std::string& file, const std::string& path, std::vector<Block>& blocks) {
+/// The key table of a shape, from its `type`.
+const BlockSpec& shape_spec(const toml::table& t, const std::string& file, const std::string& path) {
   const toml::node* type_node = t.get("type");
   if (!type_node || !type_node->is_string())
     throw InputError(where_of(t, file), "'" + path + ".type' is required: \"rectangle\", \"disc\" or \"polygon\"");
   const std::string type = type_node->as_string()->get();
-  const BlockSpec* spec = nullptr;
-  if (type == "rectangle") spec = &specs::rectangle();
-  else if (type == "disc") spec = &specs::disc();
-  else if (type == "polygon") spec = &specs::polygon();
-  else
-    throw InputError(where_of(*type_node, file),
-                     "'" + path + ".type' must be \"rectangle\", \"disc\" or \"polygon\", got \"" + type + "\"");
+  if (type == "rectangle") return specs::rectangle();
+  if (type == "disc") return specs::disc();
+  if (type == "polygon") return specs::polygon();
+  throw InputError(where_of(*type_node, file),
+                   "'" + path + ".type' must be \"rectangle\", \"disc\" or \"polygon\", got \"" + type + "\"");
+}
 
-  Block block = read_block(t, *spec, file, path, {"subtract"});
-  Region r;
-  r.type = type;
+/// A shape's parameters (Region::params), checked where they relate to each other.
+std::vector<double> region_params(const std::string& type, const Block& block) {
   if (type == "rectangle") {
-    r.params = {block.real("x_min"), block.real("x_max"), block.real("y_min"), block.real("y_max")};
-    if (!(r.params[1] > r.params[0]) || !(r.params[3] > r.params[2]))
+    std::vector<double> p{block.real("x_min"), block.real("x_max"), block.real("y_min"), block.real("y_max")};
+    if (!(p[1] > p[0]) || !(p[3] > p[2]))
       block.fail("x_max", "the rectangle must have x_max > x_min and y_max > y_min");
-  } else if (type == "disc") {
+    return p;
+  }
+  if (type == "disc") {
     const auto& c = block.reals("centre");
     if (c.size() != 2) block.fail("centre", "expected [x, y]");
-    r.params = {c[0], c[1], block.real("radius"), block.real("inner_radius")};
-    if (!(r.params[2] > r.params[3])) block.fail("radius", "must be greater than inner_radius");
-  } else {
-    r.params = block.reals("points");
-    if (r.params.size() < 6 || r.params.size() % 2)
-      block.fail("points", "expected x0, y0, x1, y1, ... with at least 3 vertices");
+    if (!(block.real("radius") > block.real("inner_radius"))) block.fail("radius", "must be greater than inner_radius");
+    return {c[0], c[1], block.real("radius"), block.real("inner_radius")};
   }
+  const auto& p = block.reals("points");
+  if (p.size() < 6 || p.size() % 2) block.fail("points", "expected x0, y0, x1, y1, ... with at least 3 vertices");
+  return p;
+}
+
+/// A [bodies.shape] table and, recursively, its [[...subtract]] tables; each table's Block is
+/// appended to `blocks` (parent before its subtractions, for the effective scene).
+Region read_region(const toml::table& t, const std::string& file, const std::string& path, std::vector<Block>& blocks) {
+  Block block = read_block(t, shape_spec(t, file, path), file, path, {"subtract"});
+  Region r;
+  r.type = block.text("type");
+  r.params = region_params(r.type, block);
   blocks.push_back(std::move(block));
   if (const toml::node* sub = t.get("subtract")) {
     const auto* arr = sub->as_array();
@@ -120,33 +131,7 @@ Region read_region(const toml::table& t, const std::string& file, const std::str
   return r;
 }
 
-/// The entry of `registry` that `table`'s `type` names; `what` says what kind of model it is in
-/// the error ("EOS type", "strength model").
-template <class Entry>
-const Entry& registered_type(const toml::table& table, const Registry<Entry>& registry, const std::string& type_path,
-                             const std::string& what, const std::string& file) {
-  const toml::node* type = table.get("type");
-  if (!type || !type->is_string()) throw InputError(where_of(table, file), "'" + type_path + "' is required");
-  const std::string name = type->as_string()->get();
-  const Entry* entry = find_entry(registry, name);
-  if (!entry)
-    throw InputError(where_of(*type, file),
-                     "unknown " + what + " \"" + name + "\" (known: " + registered_names(registry) + ")");
-  return *entry;
-}
-
-/// The optional [materials.strength] sub-table: a model from the strength registry, built (and
-/// so validated, with the material's EOS, which gives K = rho0 c0^2 and rho0) into `models`.
-std::optional<Block> read_strength(const toml::table& material, const std::string& path, const std::string& file,
-                                   MaterialModels& models) {
-  if (!material.get("strength")) return std::nullopt;
-  const auto& table = sub_table(material, "strength", path, file);
-  const auto& entry = registered_type(table, strength_registry(), path + ".strength.type", "strength model", file);
-  Block block = read_block(table, *entry.spec, file, path + ".strength");
-  models.strength = entry.make(block, *models.eos);
-  return block;
-}
-
+/// The kind named by a [boundaries] side value (a declared choice, so one of these).
 BoundaryKind boundary_kind(const std::string& s) {
   if (s == "wall") return BoundaryKind::Wall;
   if (s == "symmetry") return BoundaryKind::Symmetry;
@@ -155,6 +140,7 @@ BoundaryKind boundary_kind(const std::string& s) {
   return BoundaryKind::Piston;
 }
 
+/// The number of cells of size h across `extent`, which must be a whole number of them.
 int whole_cells(double extent, double h, const Block& grid, const std::string& key) {
   const double n = extent / h;
   const long rounded = std::lround(n);
@@ -214,12 +200,12 @@ std::array<double, 4> Region::bounds() const {
   return b;
 }
 
-Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
+namespace {
+
+/// The scene file parsed, with the --set overrides patched into its tree.
+toml::table parse_scene_file(const std::string& file, const std::vector<std::string>& overrides) {
+  if (!std::ifstream(file)) throw InputError(SourceLocation{file, 0, 0}, "cannot open scene file");
   toml::table root;
-  {
-    std::ifstream probe(file);
-    if (!probe) throw InputError(SourceLocation{file, 0, 0}, "cannot open scene file");
-  }
   try {
     root = toml::parse_file(file);
   } catch (const toml::parse_error& e) {
@@ -228,10 +214,11 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
                      std::string("invalid TOML: ") + std::string(e.description()));
   }
   for (const auto& o : overrides) apply_override(root, o);
+  return root;
+}
 
-  Scene s;
-  s.file = file;
-  s.overrides = overrides;
+/// Every top-level key must name a block.
+void reject_unknown_blocks(const toml::table& root, const std::string& file) {
   const std::vector<std::string> known{"run",       "grid",   "numerics",   "viscosity", "boundaries", "output",
                                        "materials", "bodies", "body_force", "monitors",  "contact"};
   for (const auto& [key, node] : root) {
@@ -241,25 +228,51 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
                            "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
                            "bodies, body_force, monitors, contact)");
   }
-  auto table_or_empty = [&](const std::string& name, bool required) -> const toml::table& {
-    static const toml::table empty;
-    const toml::node* n = root.get(name);
-    if (!n) {
-      if (required) throw InputError(SourceLocation{file, 1, 1}, "missing block [" + name + "]");
-      return empty;
-    }
-    if (!n->is_table()) throw InputError(where_of(*n, file), "'" + name + "' must be a table [" + name + "]");
-    return *n->as_table();
-  };
-  s.run = read_block(table_or_empty("run", true), specs::run(), file, "run");
-  s.grid = read_block(table_or_empty("grid", true), specs::grid(), file, "grid");
-  s.numerics = read_block(table_or_empty("numerics", false), specs::numerics(), file, "numerics");
-  s.viscosity = read_block(table_or_empty("viscosity", false), specs::viscosity(), file, "viscosity");
-  s.boundaries = read_block(table_or_empty("boundaries", false), specs::boundaries(), file, "boundaries");
-  s.output = read_block(table_or_empty("output", false), specs::output(), file, "output");
+}
 
-  // Plain ranges (cfl in (0, 1], ...) were checked as the blocks were read; what follows relates keys.
-  // Grid and geometry.
+/// The table [name]; an empty one when it is absent and optional, so its defaults apply.
+const toml::table& block_table(const toml::table& root, const std::string& name, bool required,
+                               const std::string& file) {
+  static const toml::table empty;
+  const toml::node* n = root.get(name);
+  if (!n) {
+    if (required) throw InputError(SourceLocation{file, 1, 1}, "missing block [" + name + "]");
+    return empty;
+  }
+  if (!n->is_table()) throw InputError(where_of(*n, file), "'" + name + "' must be a table [" + name + "]");
+  return *n->as_table();
+}
+
+/// The entry of `registry` that `table`'s `type` names; `what` says what kind of model it is in
+/// the error ("EOS type", "strength model").
+template <class Entry>
+const Entry& registered_type(const toml::table& table, const Registry<Entry>& registry, const std::string& type_path,
+                             const std::string& what, const std::string& file) {
+  const toml::node* type = table.get("type");
+  if (!type || !type->is_string()) throw InputError(where_of(table, file), "'" + type_path + "' is required");
+  const std::string name = type->as_string()->get();
+  const Entry* entry = find_entry(registry, name);
+  if (!entry)
+    throw InputError(where_of(*type, file),
+                     "unknown " + what + " \"" + name + "\" (known: " + registered_names(registry) + ")");
+  return *entry;
+}
+
+/// [run] [grid] [numerics] [viscosity] [boundaries] [output]: the blocks of plain keys (their
+/// ranges are checked as they are read).
+void read_settings_blocks(Scene& s, const toml::table& root) {
+  s.run = read_block(block_table(root, "run", true, s.file), specs::run(), s.file, "run");
+  s.grid = read_block(block_table(root, "grid", true, s.file), specs::grid(), s.file, "grid");
+  s.numerics = read_block(block_table(root, "numerics", false, s.file), specs::numerics(), s.file, "numerics");
+  s.viscosity = read_block(block_table(root, "viscosity", false, s.file), specs::viscosity(), s.file, "viscosity");
+  s.boundaries = read_block(block_table(root, "boundaries", false, s.file), specs::boundaries(), s.file, "boundaries");
+  s.output = read_block(block_table(root, "output", false, s.file), specs::output(), s.file, "output");
+  s.shape = s.numerics.text("shape") == "linear" ? ShapeKind::Linear : ShapeKind::Gimp;
+}
+
+/// The grid's geometry, extents and cell counts: each extent a whole number of cells, an
+/// axisymmetric grid starting at the axis.
+void resolve_grid(Scene& s) {
   s.geometry = Geometry(s.grid.text("geometry") == "axisymmetric" ? GeometryKind::Axisymmetric : GeometryKind::Planar);
   s.x_min = s.grid.real("x_min");
   s.x_max = s.grid.real("x_max");
@@ -272,11 +285,11 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   s.cells_y = whole_cells(s.y_max - s.y_min, s.cell, s.grid, "y_max");
   if (s.geometry.axisymmetric() && s.y_min != 0.0)
     s.grid.fail("y_min", "an axisymmetric grid starts at the axis: y_min = 0");
+}
 
-  // Numerics.
-  s.shape = s.numerics.text("shape") == "linear" ? ShapeKind::Linear : ShapeKind::Gimp;
-
-  // Boundaries.
+/// Each side's kind, piston velocity and wall friction; a velocity only on a piston, a friction
+/// only on a wall, the axis only at y_min of an axisymmetric grid (which must have it).
+void resolve_boundaries(Scene& s) {
   for (Side side : {Side::XMin, Side::XMax, Side::YMin, Side::YMax}) {
     const std::string key = side_name(side);
     auto& b = s.sides[static_cast<int>(side)];
@@ -292,116 +305,169 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   }
   if (s.geometry.axisymmetric() && s.side(Side::YMin).kind != BoundaryKind::Axis)
     s.boundaries.fail("y_min", "an axisymmetric grid needs y_min = \"axis\"");
+}
 
-  // Materials.
+/// A material's [materials.eos] and optional [materials.strength]: their blocks, and the models
+/// built from them. Building a model validates what its keys' ranges cannot (a strength model's
+/// keys against its EOS: K = rho0 c0^2, rho0), so it happens here, once; the Simulation shares
+/// the models.
+void read_material_models(Scene& s, const toml::table& material, const std::string& path) {
+  const auto& eos_table = sub_table(material, "eos", path, s.file);
+  const auto& eos = registered_type(eos_table, eos_registry(), path + ".eos.type", "EOS type", s.file);
+  s.eos_blocks.push_back(read_block(eos_table, *eos.spec, s.file, path + ".eos"));
+  MaterialModels models{eos.make(s.eos_blocks.back()), nullptr};
+  std::optional<Block> strength_block;
+  if (material.get("strength")) {
+    const auto& table = sub_table(material, "strength", path, s.file);
+    const auto& strength =
+        registered_type(table, strength_registry(), path + ".strength.type", "strength model", s.file);
+    strength_block = read_block(table, *strength.spec, s.file, path + ".strength");
+    models.strength = strength.make(*strength_block, *models.eos);
+  }
+  s.strength_blocks.push_back(std::move(strength_block));
+  s.material_models.push_back(std::move(models));
+}
+
+/// [[materials]]: at least one, each with a unique name.
+void read_materials(Scene& s, const toml::table& root) {
   const toml::node* mats = root.get("materials");
   if (!mats || !mats->is_array_of_tables())
-    throw InputError(mats ? where_of(*mats, file) : SourceLocation{file, 1, 1},
+    throw InputError(mats ? where_of(*mats, s.file) : SourceLocation{s.file, 1, 1},
                      "expected at least one [[materials]] table");
   const auto& mat_array = *mats->as_array();
   for (std::size_t k = 0; k < mat_array.size(); ++k) {
     const auto& t = *mat_array.get(k)->as_table();
     const std::string path = "materials." + std::to_string(k);
-    Block mb = read_block(t, specs::material(), file, path, {"eos", "strength"});
+    Block mb = read_block(t, specs::material(), s.file, path, {"eos", "strength"});
     const std::string& name = mb.text("name");
     if (std::find(s.material_names.begin(), s.material_names.end(), name) != s.material_names.end())
       mb.fail("name", "duplicate material name '" + name + "'");
-    const auto& eos_table = sub_table(t, "eos", path, file);
-    const auto& entry = registered_type(eos_table, eos_registry(), path + ".eos.type", "EOS type", file);
-    s.eos_blocks.push_back(read_block(eos_table, *entry.spec, file, path + ".eos"));
-    // Built once, here (building validates the parameters); every Simulation of the scene shares them.
-    MaterialModels models{entry.make(s.eos_blocks.back()), nullptr};
-    s.strength_blocks.push_back(read_strength(t, path, file, models));
-    s.material_models.push_back(std::move(models));
+    read_material_models(s, t, path);
     s.material_names.push_back(name);
     s.material_blocks.push_back(std::move(mb));
   }
+}
 
-  // Bodies.
+/// How a body's internal energy is given: at most one of pressure, specific_internal_energy,
+/// total_internal_energy is non-zero (zero counts as not given: effective scenes list all three).
+void read_body_energy(const Block& bb, BodySetting& body) {
+  int given = 0;
+  for (auto [key, kind] : {std::pair{"pressure", BodySetting::EnergyGiven::Pressure},
+                           std::pair{"specific_internal_energy", BodySetting::EnergyGiven::Specific},
+                           std::pair{"total_internal_energy", BodySetting::EnergyGiven::Total}}) {
+    if (bb.real(key) == 0.0) continue;
+    ++given;
+    body.energy_given = kind;
+    body.energy_value = bb.real(key);
+    if (given > 1)
+      bb.fail(key, "give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy");
+  }
+}
+
+/// One [[bodies]] table (the k-th): its material, region, initial state and seeding.
+BodySetting read_body(Scene& s, const toml::table& t, std::size_t k) {
+  const std::string path = "bodies." + std::to_string(k);
+  Block bb = read_block(t, specs::body(), s.file, path, {"shape"});
+  BodySetting body;
+  body.material = bb.text("material");
+  auto mit = std::find(s.material_names.begin(), s.material_names.end(), body.material);
+  if (mit == s.material_names.end()) bb.fail("material", "no material named '" + body.material + "'");
+  body.material_index = static_cast<int>(mit - s.material_names.begin());
+  body.region = read_region(sub_table(t, "shape", path, s.file), s.file, path + ".shape", s.shape_blocks);
+  body.density = bb.real("density");
+  read_body_energy(bb, body);
+  const auto& v = bb.reals("velocity");
+  if (v.size() != 2) bb.fail("velocity", "expected [u, w]");
+  body.velocity_x = v[0];
+  body.velocity_y = v[1];
+  body.radial_velocity = bb.real("radial_velocity");
+  const auto& c = bb.reals("centre");
+  if (c.size() != 2) bb.fail("centre", "expected [x, y]");
+  body.centre_x = c[0];
+  body.centre_y = c[1];
+  body.particles_per_cell = static_cast<int>(bb.integer("particles_per_cell"));
+  body.perturbation = bb.real("perturbation");
+  body.seed = bb.integer("seed");
+  s.body_blocks.push_back(std::move(bb));
+  return body;
+}
+
+/// [[bodies]]: at least one.
+void read_bodies(Scene& s, const toml::table& root) {
   const toml::node* bodies = root.get("bodies");
   if (!bodies || !bodies->is_array_of_tables())
-    throw InputError(bodies ? where_of(*bodies, file) : SourceLocation{file, 1, 1},
+    throw InputError(bodies ? where_of(*bodies, s.file) : SourceLocation{s.file, 1, 1},
                      "expected at least one [[bodies]] table");
   const auto& body_array = *bodies->as_array();
-  for (std::size_t k = 0; k < body_array.size(); ++k) {
-    const auto& t = *body_array.get(k)->as_table();
-    const std::string path = "bodies." + std::to_string(k);
-    Block bb = read_block(t, specs::body(), file, path, {"shape"});
-    BodySetting body;
-    body.material = bb.text("material");
-    auto mit = std::find(s.material_names.begin(), s.material_names.end(), body.material);
-    if (mit == s.material_names.end()) bb.fail("material", "no material named '" + body.material + "'");
-    body.material_index = static_cast<int>(mit - s.material_names.begin());
-    body.region = read_region(sub_table(t, "shape", path, file), file, path + ".shape", s.shape_blocks);
-    body.density = bb.real("density");
-    int given = 0;
-    for (auto [key, kind] : {std::pair{"pressure", BodySetting::EnergyGiven::Pressure},
-                             std::pair{"specific_internal_energy", BodySetting::EnergyGiven::Specific},
-                             std::pair{"total_internal_energy", BodySetting::EnergyGiven::Total}}) {
-      if (bb.real(key) == 0.0) continue;  // zero is the same as not given (effective scenes list all three)
-      ++given;
-      body.energy_given = kind;
-      body.energy_value = bb.real(key);
-      if (given > 1)
-        bb.fail(key, "give at most one non-zero value of pressure, specific_internal_energy, total_internal_energy");
-    }
-    const auto& v = bb.reals("velocity");
-    if (v.size() != 2) bb.fail("velocity", "expected [u, w]");
-    body.velocity_x = v[0];
-    body.velocity_y = v[1];
-    body.radial_velocity = bb.real("radial_velocity");
-    const auto& c = bb.reals("centre");
-    if (c.size() != 2) bb.fail("centre", "expected [x, y]");
-    body.centre_x = c[0];
-    body.centre_y = c[1];
-    body.particles_per_cell = static_cast<int>(bb.integer("particles_per_cell"));
-    body.perturbation = bb.real("perturbation");
-    body.seed = bb.integer("seed");
-    s.bodies.push_back(std::move(body));
-    s.body_blocks.push_back(std::move(bb));
-  }
+  for (std::size_t k = 0; k < body_array.size(); ++k)
+    s.bodies.push_back(read_body(s, *body_array.get(k)->as_table(), k));
+}
 
-  // Body force (optional): the block's spec depends on its type, like a shape's.
-  if (const toml::node* bf = root.get("body_force")) {
-    if (!bf->is_table()) throw InputError(where_of(*bf, file), "'body_force' must be a table [body_force]");
-    const auto& t = *bf->as_table();
-    const toml::node* type = t.get("type");
-    if (!type || !type->is_string())
-      throw InputError(where_of(t, file), "'body_force.type' is required: \"gravity\" or \"manufactured_wave\"");
-    s.body_force_type = type->as_string()->get();
-    if (s.body_force_type != "gravity" && s.body_force_type != "manufactured_wave")
-      throw InputError(where_of(*type, file), "'body_force.type' must be \"gravity\" or \"manufactured_wave\", got \"" +
+/// The optional [body_force]: its keys depend on its type, like a shape's; checked against the
+/// rest of the scene now, not at run time.
+void read_body_force(Scene& s, const toml::table& root) {
+  const toml::node* bf = root.get("body_force");
+  if (!bf) return;
+  if (!bf->is_table()) throw InputError(where_of(*bf, s.file), "'body_force' must be a table [body_force]");
+  const auto& t = *bf->as_table();
+  const toml::node* type = t.get("type");
+  if (!type || !type->is_string())
+    throw InputError(where_of(t, s.file), "'body_force.type' is required: \"gravity\" or \"manufactured_wave\"");
+  s.body_force_type = type->as_string()->get();
+  if (s.body_force_type != "gravity" && s.body_force_type != "manufactured_wave")
+    throw InputError(where_of(*type, s.file), "'body_force.type' must be \"gravity\" or \"manufactured_wave\", got \"" +
                                                   s.body_force_type + "\"");
-    s.body_force = read_block(t, s.body_force_type == "gravity" ? specs::gravity() : specs::manufactured_wave(), file,
-                              "body_force");
-    make_body_force(s);  // validate against the rest of the scene now, not at run time
-  }
+  s.body_force = read_block(t, s.body_force_type == "gravity" ? specs::gravity() : specs::manufactured_wave(), s.file,
+                            "body_force");
+  make_body_force(s);
+}
 
-  // Contact (optional): its presence gives every body its own velocity field.
-  if (const toml::node* ct = root.get("contact")) {
-    if (!ct->is_table()) throw InputError(where_of(*ct, file), "'contact' must be a table [contact]");
-    s.contact = read_block(*ct->as_table(), specs::contact(), file, "contact");
-    if (s.bodies.size() < 2)
-      throw InputError(where_of(*ct, file),
-                       "[contact] needs at least two bodies (each body gets its own velocity field)");
-    if (s.bodies.size() > 64)
-      throw InputError(where_of(*ct, file),
-                       "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +
-                           std::to_string(s.bodies.size()));
-  }
+/// The optional [contact]: its presence gives every body its own velocity field (2 to 64 bodies).
+void read_contact(Scene& s, const toml::table& root) {
+  const toml::node* ct = root.get("contact");
+  if (!ct) return;
+  if (!ct->is_table()) throw InputError(where_of(*ct, s.file), "'contact' must be a table [contact]");
+  s.contact = read_block(*ct->as_table(), specs::contact(), s.file, "contact");
+  if (s.bodies.size() < 2)
+    throw InputError(where_of(*ct, s.file),
+                     "[contact] needs at least two bodies (each body gets its own velocity field)");
+  if (s.bodies.size() > 64)
+    throw InputError(where_of(*ct, s.file),
+                     "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +
+                         std::to_string(s.bodies.size()));
+}
 
-  // Monitors (optional): [[monitors]] tables, each with the keys of its type (monitor_registry()).
-  if (const toml::node* mons = root.get("monitors")) {
-    if (!mons->is_array_of_tables())
-      throw InputError(where_of(*mons, file), "'monitors' must be an array of tables [[monitors]]");
-    const auto& arr = *mons->as_array();
-    for (std::size_t k = 0; k < arr.size(); ++k) {
-      const auto& t = *arr.get(k)->as_table();
-      const std::string path = "monitors." + std::to_string(k);
-      const auto& monitor = registered_type(t, monitor_registry(), path + ".type", "monitor type", file);
-      s.monitor_blocks.push_back(read_block(t, *monitor.spec, file, path));
-    }
+/// The optional [[monitors]]: each table read with the keys of its type (monitor_registry()).
+void read_monitors(Scene& s, const toml::table& root) {
+  const toml::node* mons = root.get("monitors");
+  if (!mons) return;
+  if (!mons->is_array_of_tables())
+    throw InputError(where_of(*mons, s.file), "'monitors' must be an array of tables [[monitors]]");
+  const auto& arr = *mons->as_array();
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    const auto& t = *arr.get(k)->as_table();
+    const std::string path = "monitors." + std::to_string(k);
+    const auto& monitor = registered_type(t, monitor_registry(), path + ".type", "monitor type", s.file);
+    s.monitor_blocks.push_back(read_block(t, *monitor.spec, s.file, path));
   }
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
+  const toml::table root = parse_scene_file(file, overrides);
+  reject_unknown_blocks(root, file);
+  Scene s;
+  s.file = file;
+  s.overrides = overrides;
+  read_settings_blocks(s, root);
+  resolve_grid(s);
+  resolve_boundaries(s);
+  read_materials(s, root);
+  read_bodies(s, root);
+  read_body_force(s, root);
+  read_contact(s, root);
+  read_monitors(s, root);
   return s;
 }
 
