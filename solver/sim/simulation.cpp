@@ -28,16 +28,10 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   settings.max_dt = scene.run.real("max_dt");
   settings.max_volume_change = scene.run.real("max_volume_change");
 
-  const auto& reg = eos_registry();
+  // The models were built (and validated) once by the scene loader; every Simulation shares them.
   for (std::size_t k = 0; k < scene.material_names.size(); ++k) {
-    const auto& eos_block = scene.eos_blocks[k];
-    auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_block.text("type"); });
-    materials.push_back({scene.material_names[k], it->second.make(eos_block), {}});
-    if (const auto& sb = scene.strength_blocks[k]) {
-      const auto& sreg = strength_registry();
-      auto st = std::find_if(sreg.begin(), sreg.end(), [&](const auto& e) { return e.first == sb->text("type"); });
-      materials.back().strength = st->second.make(*sb, *materials.back().eos);
-    }
+    const auto& models = scene.material_models[k];
+    materials.push_back({scene.material_names[k], models.eos, {}, models.strength});
   }
   for (const auto& t : core_ledger_terms()) ledger.add(t);
   for (const auto& spec : registry) {

@@ -69,6 +69,7 @@ TEST(StrengthModels, ShearModulusFromPoissonRatioAndTheEosBulkModulus) {
   const auto s = testing::scene_from_text(steel_scene(kIdeal));
   Simulation sim(s);
   ASSERT_TRUE(sim.materials[0].strength);
+  EXPECT_EQ(sim.materials[0].strength.get(), s.material_models[0].strength.get());  // built once, by the loader
   // G = 3 K (1 - 2 nu) / (2 (1 + nu)), K = rho0 c0^2 = 1.71199865 (171.2 GPa): 88.27 GPa.
   EXPECT_NEAR(sim.materials[0].strength->shear_modulus0(), 0.8827493039062501, 1e-15);
   const auto o = eval(*sim.materials[0].strength, 8.0, 0.01, 0.1, 0.3, 1.0);
@@ -155,7 +156,7 @@ TEST(StrengthModels, SceneErrorsNameTheKey) {
             std::string::npos);
   const std::string both = error_of(steel_scene(std::string(kIdeal) + "\nshear_modulus = \"80 GPa\""));
   EXPECT_NE(both.find("not both"), std::string::npos) << both;
-  EXPECT_NE(error_of(steel_scene(kIdeal), {"materials.0.strength.poisson_ratio=0.6"}).find("(0, 0.5)"),
+  EXPECT_NE(error_of(steel_scene(kIdeal), {"materials.0.strength.poisson_ratio=0.6"}).find("[0, 0.5)"),
             std::string::npos);
   EXPECT_NE(error_of(steel_scene("type = \"von_mises\"")).find("unknown strength model"), std::string::npos);
   EXPECT_NE(error_of(steel_scene(std::string(kIdeal) + "\nsurprise = 1")).find("surprise"), std::string::npos);
