@@ -17,9 +17,10 @@
 //   wall node's normal velocity: found when the re-projected half step's bookkeeping, which
 //   assumes held components have dv = 0, did not close in the disc-into-plate unit test).
 // - Gap check (default): at such a node a body takes part only if its particles' domains touch
-//   the heaviest body's, or would within the step (stage 2 below); without it, bodies sharing a
-//   node interact up to about a cell apart (measured: bars 2 cells apart at the finest grid of
-//   verification/contact started to push each other in the first steps instead of at 10 us).
+//   the heaviest body's, or would within the step (scatter_contact_fronts below); without it,
+//   bodies sharing a node interact up to about a cell apart (measured: bars 2 cells apart at the
+//   finest grid of verification/contact started to push each other in the first steps instead
+//   of at 10 us).
 // - Centre-of-mass velocity at n+1: v_cm = sum_f m_f v_f^{n+1} / sum_f m_f. Body f approaches
 //   when (v_f^{n+1} - v_cm) . n_f > 0; then its normal relative velocity is removed,
 //   dv_f -= ((v_f - v_cm) . n_f) n_f, and with friction mu its tangential relative velocity is
@@ -54,18 +55,24 @@ inline double node_excess(const Grid& g, std::size_t k, double dt) {
          dt * (g.force_x[k] * g.half_x[k] + g.force_y[k] * g.half_y[k]);
 }
 
-}  // namespace
+/// The components a wall or the axis held at a node (as advance_nodes held them: a piston face
+/// has moved on since).
+struct Held {
+  bool x, y;
+};
 
-void resolve_contact(Simulation& sim) {
-  Grid& g = sim.grid;
-  const auto& ps = sim.particles;
-  const double dt = sim.dt, mu = sim.settings.contact_friction;
-  const bool to_internal = sim.settings.contact_heat_to_internal, gap_check = sim.settings.contact_gap_check;
+/// held_bits(g, i) as two flags.
+inline Held held_at(const Grid& g, std::size_t i) {
+  const unsigned bits = held_bits(g, i);
+  return {(bits & 1u) != 0, (bits & 2u) != 0};
+}
+
+/// Step 1: at the candidate nodes (two or more bodies present) the heaviest body and its unit
+/// outward normal, without the components a wall or the axis holds there; elsewhere a zero
+/// normal, which the later steps read as "no contact here".
+void find_interface_normals(Grid& g) {
   const int fields = g.fields();
   const std::size_t layer = g.layer_size();
-
-  // 1. Candidate nodes (two or more bodies present): the heaviest body and its unit outward
-  //    normal, without the components a wall or the axis holds there.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < layer; ++i) {
     double heaviest = 0.0;
@@ -79,132 +86,216 @@ void resolve_contact(Simulation& sim) {
     g.contact_normal_x[i] = g.contact_normal_y[i] = 0.0;
     g.contact_ref[i] = ref;
     if (present < 2) continue;
-    // Held components as advance_nodes held them (a piston face has moved on since).
-    const unsigned bits = held_bits(g, i);
-    const bool held[2] = {(bits & 1u) != 0, (bits & 2u) != 0};
+    const Held held = held_at(g, i);
     const std::size_t r = i + ref * layer;
-    const double nx = held[0] ? 0.0 : g.mass_gradient_x[r], ny = held[1] ? 0.0 : g.mass_gradient_y[r];
+    const double nx = held.x ? 0.0 : g.mass_gradient_x[r], ny = held.y ? 0.0 : g.mass_gradient_y[r];
     const double len = std::hypot(nx, ny);
     if (!(len > 0.0)) continue;
     g.contact_normal_x[i] = nx / len;
     g.contact_normal_y[i] = ny / len;
   }
+}
 
-  // 2. Gap check: each body's front at a candidate node, the farthest reach of its particles'
-  //    domains along its outward normal (the reference body's n, the others' -n); a rectangle of
-  //    half-widths (lx, ly) reaches |nx| lx + |ny| ly past its centre. The gap between the
-  //    reference body and body f is then -(front_ref + front_f): zero where their domains touch,
-  //    negative where they overlap.
-  if (gap_check)
-    scatter_max_to_nodes(ps.size(), g.node_count(), g.contact_front.data(), sim.scatter_buffer,
-                         [&](std::size_t p, double* out) {
-                           const int f = ps.field[p];
-                           const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
-                           for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
-                             if (!(s > 0.0)) return;  // the stencil's zero padding
-                             const std::size_t i = k - static_cast<std::size_t>(f) * layer;
-                             const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
-                             if (nx == 0.0 && ny == 0.0) return;
-                             const double sign = f == g.contact_ref[i] ? 1.0 : -1.0;
-                             const double reach = sign * (x * nx + y * ny) + std::abs(nx) * lx + std::abs(ny) * ly;
-                             out[k] = std::max(out[k], reach);
-                           });
+/// Step 2 (gap check): each body's front at a candidate node, the farthest reach of its
+/// particles' domains along its outward normal (the reference body's n, the others' -n); a
+/// rectangle of half-widths (lx, ly) reaches |nx| lx + |ny| ly past its centre. The gap between
+/// the reference body and body f is then -(front_ref + front_f): zero where their domains
+/// touch, negative where they overlap.
+void scatter_contact_fronts(Simulation& sim) {
+  Grid& g = sim.grid;
+  const auto& ps = sim.particles;
+  const std::size_t layer = g.layer_size();
+  scatter_max_to_nodes(ps.size(), g.node_count(), g.contact_front.data(), sim.scatter_buffer,
+                       [&](std::size_t p, double* out) {
+                         const int f = ps.field[p];
+                         const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
+                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
+                           if (!(s > 0.0)) return;  // the stencil's zero padding
+                           const std::size_t i = k - static_cast<std::size_t>(f) * layer;
+                           const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
+                           if (nx == 0.0 && ny == 0.0) return;
+                           const double sign = f == g.contact_ref[i] ? 1.0 : -1.0;
+                           const double reach = sign * (x * nx + y * ny) + std::abs(nx) * lx + std::abs(ny) * ly;
+                           out[k] = std::max(out[k], reach);
                          });
-  // Bodies count as touching within gap_tolerance cells. In pressed contact the estimated gap
-  // wanders by ~1e-3 to 1e-2 of a cell (the domain edges move with velocities interpolated from
-  // node rows the contact does not correct): with a round-off tolerance the contact flickers,
-  // each re-engagement a small inelastic impact (measured on verification/contact's sliding
-  // block: frictionless velocity loss 0.17 % instead of 0.06 %, friction error 0.76 % instead
-  // of 0.15 %; 1e-3 of a cell still flickers, 1e-2 does not). Approaching bodies then meet
-  // gap_tolerance cells early, instead of up to a cell early without the check.
-  const double touch_tol = sim.settings.contact_gap_tolerance * g.h();
+                       });
+}
 
-  // 3. Corrections at the nodes where bodies touch.
-  // acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in contact
-  const auto sums = parallel_sums<3>(layer, [&](std::size_t i, std::array<double, 3>& acc) {
-    for (int f = 0; f < fields; ++f) g.contact_heat[i + f * layer] = 0.0;
-    g.contact_mass[i] = 0.0;
-    g.contact_touching[i] = 0;
-    const double nx0 = g.contact_normal_x[i], ny0 = g.contact_normal_y[i];
-    if (nx0 == 0.0 && ny0 == 0.0) return;
-    const int ref = g.contact_ref[i];
-    const std::size_t r = i + ref * layer;
-    // Body f (not the reference) touches when the gap, shrunk by its closing over the step at
-    // the half-step velocities, is closed: the domains touch now or would overlap at n+1.
-    auto touches = [&](int f) {
-      const std::size_t k = i + f * layer;
-      if (!(g.mass[k] > 0.0)) return false;
-      if (!gap_check) return true;
-      const double gap = -(g.contact_front[r] + g.contact_front[k]);
-      const double closing = (g.half_x[r] - g.half_x[k]) * nx0 + (g.half_y[r] - g.half_y[k]) * ny0;
-      return gap - dt * std::max(closing, 0.0) <= touch_tol;
-    };
-    std::uint64_t touching = 0;  // bit f: body f takes part (the scene allows at most 64 bodies)
-    for (int f = 0; f < fields; ++f)
-      if (f != ref && touches(f)) touching |= std::uint64_t{1} << f;
-    if (touching == 0) return;
-    touching |= std::uint64_t{1} << ref;
-    auto engaged = [&](int f) { return (touching >> f) & 1u; };
-    const unsigned bits = held_bits(g, i);
-    const bool held[2] = {(bits & 1u) != 0, (bits & 2u) != 0};
-    double mass = 0.0, px = 0.0, py = 0.0;
-    for (int f = 0; f < fields; ++f) {
-      if (!engaged(f)) continue;
-      const std::size_t k = i + f * layer;
-      const double m = g.mass[k];
-      mass += m;
-      px += m * (g.velocity_x[k] + g.delta_x[k]);
-      py += m * (g.velocity_y[k] + g.delta_y[k]);
-    }
-    g.contact_mass[i] = mass;
-    g.contact_touching[i] = touching;
-    const double cmx = px / mass, cmy = py / mass;
-    double before = 0.0, rx = 0.0, ry = 0.0;
-    for (int f = 0; f < fields; ++f) {
-      if (!engaged(f)) continue;
-      const std::size_t k = i + f * layer;
-      const double m = g.mass[k];
-      before += node_excess(g, k, dt);
-      // The interface normal is the heaviest body's outward normal (others see it reversed).
-      const double sign = f == ref ? 1.0 : -1.0;
-      const double nx = sign * nx0, ny = sign * ny0;
-      // A component a wall or the axis holds takes no correction, normal or frictional: the
-      // relative velocity is that of the free components (the tangent of a wall node is along it).
-      const double relx = held[0] ? 0.0 : g.velocity_x[k] + g.delta_x[k] - cmx;
-      const double rely = held[1] ? 0.0 : g.velocity_y[k] + g.delta_y[k] - cmy;
-      const double vn = relx * nx + rely * ny;
-      if (!(vn > 0.0)) continue;  // separating or sliding: the bodies move freely
-      double cx = -vn * nx, cy = -vn * ny;
-      if (mu > 0.0) {
-        const double tx = relx - vn * nx, ty = rely - vn * ny, slip = std::hypot(tx, ty);
-        if (slip > 0.0) {
-          const double take = std::min(mu * vn, slip) / slip;  // stick when mu vn covers the slip
-          cx -= take * tx, cy -= take * ty;
-        }
+/// What the node corrections of step 3 read besides the grid, fixed for the step.
+struct ContactStep {
+  double dt;         ///< time step [us]
+  double mu;         ///< Coulomb coefficient between bodies (0: free slip)
+  double touch_tol;  ///< gap at or below which bodies count as touching [cm]
+  bool gap_check;    ///< false: every body with mass at a candidate node takes part
+  bool to_internal;  ///< the contact work goes to the particles' internal energy (else the ledger)
+  int fields;
+  std::size_t layer;
+};
+
+/// The step's contact settings. Bodies count as touching within gap_tolerance cells. In
+/// pressed contact the estimated gap wanders by ~1e-3 to 1e-2 of a cell (the domain edges move
+/// with velocities interpolated from node rows the contact does not correct): with a round-off
+/// tolerance the contact flickers, each re-engagement a small inelastic impact (measured on
+/// verification/contact's sliding block: frictionless velocity loss 0.17 % instead of 0.06 %,
+/// friction error 0.76 % instead of 0.15 %; 1e-3 of a cell still flickers, 1e-2 does not).
+/// Approaching bodies then meet gap_tolerance cells early, instead of up to a cell early
+/// without the check.
+ContactStep contact_step(const Simulation& sim) {
+  const auto& s = sim.settings;
+  return {sim.dt,
+          s.contact_friction,
+          s.contact_gap_tolerance * sim.grid.h(),
+          s.contact_gap_check,
+          s.contact_heat_to_internal,
+          sim.grid.fields(),
+          sim.grid.layer_size()};
+}
+
+/// A candidate node of step 3: its layer index, the reference (heaviest) body and that body's
+/// unit outward normal.
+struct Interface {
+  std::size_t i;
+  int ref;
+  double nx, ny;
+};
+
+/// The bodies that take part at the node, bit f for body f (the scene allows at most 64
+/// bodies): the reference body and every other body whose gap, shrunk by its closing over the
+/// step at the half-step velocities, is closed (the domains touch now or would overlap at
+/// n+1). 0 when no other body touches.
+inline std::uint64_t touching_bodies(const Grid& g, const ContactStep& c, const Interface& n) {
+  const std::size_t r = n.i + n.ref * c.layer;
+  auto touches = [&](int f) {
+    const std::size_t k = n.i + f * c.layer;
+    if (!(g.mass[k] > 0.0)) return false;
+    if (!c.gap_check) return true;
+    const double gap = -(g.contact_front[r] + g.contact_front[k]);
+    const double closing = (g.half_x[r] - g.half_x[k]) * n.nx + (g.half_y[r] - g.half_y[k]) * n.ny;
+    return gap - c.dt * std::max(closing, 0.0) <= c.touch_tol;
+  };
+  std::uint64_t touching = 0;
+  for (int f = 0; f < c.fields; ++f)
+    if (f != n.ref && touches(f)) touching |= std::uint64_t{1} << f;
+  if (touching == 0) return 0;
+  return touching | std::uint64_t{1} << n.ref;
+}
+
+/// The touching bodies at a node: which, their mass and their centre-of-mass velocity at n+1.
+struct Engaged {
+  std::uint64_t bodies;
+  double mass, cmx, cmy;
+  bool has(int f) const { return (bodies >> f) & 1u; }
+};
+
+/// The touching bodies' mass and centre-of-mass velocity v_cm = sum_f m_f v_f^{n+1} / sum_f m_f,
+/// recorded at the node (contact_mass, contact_touching) for the diagnostics and the half step.
+inline Engaged engage(Grid& g, const ContactStep& c, std::size_t i, std::uint64_t touching) {
+  Engaged e{touching, 0.0, 0.0, 0.0};
+  double px = 0.0, py = 0.0;
+  for (int f = 0; f < c.fields; ++f) {
+    if (!e.has(f)) continue;
+    const std::size_t k = i + f * c.layer;
+    const double m = g.mass[k];
+    e.mass += m;
+    px += m * (g.velocity_x[k] + g.delta_x[k]);
+    py += m * (g.velocity_y[k] + g.delta_y[k]);
+  }
+  g.contact_mass[i] = e.mass;
+  g.contact_touching[i] = touching;
+  e.cmx = px / e.mass, e.cmy = py / e.mass;
+  return e;
+}
+
+/// The node's energy beyond the work identity before the corrections, and the momentum
+/// sum_f m_f dv_f they added (the residual that share_residual spreads).
+struct Corrected {
+  double before, rx, ry;
+};
+
+/// Each approaching body, (v_f^{n+1} - v_cm) . n_f > 0, loses its normal relative velocity and,
+/// with friction mu, up to mu times that of its tangential one (stick if it needs less).
+inline Corrected remove_approach(Grid& g, const ContactStep& c, const Interface& n, Held held, const Engaged& e) {
+  Corrected r{0.0, 0.0, 0.0};
+  for (int f = 0; f < c.fields; ++f) {
+    if (!e.has(f)) continue;
+    const std::size_t k = n.i + f * c.layer;
+    const double m = g.mass[k];
+    r.before += node_excess(g, k, c.dt);
+    // The interface normal is the heaviest body's outward normal (others see it reversed).
+    const double sign = f == n.ref ? 1.0 : -1.0;
+    const double nx = sign * n.nx, ny = sign * n.ny;
+    // A component a wall or the axis holds takes no correction, normal or frictional: the
+    // relative velocity is that of the free components (the tangent of a wall node is along it).
+    const double relx = held.x ? 0.0 : g.velocity_x[k] + g.delta_x[k] - e.cmx;
+    const double rely = held.y ? 0.0 : g.velocity_y[k] + g.delta_y[k] - e.cmy;
+    const double vn = relx * nx + rely * ny;
+    if (!(vn > 0.0)) continue;  // separating or sliding: the bodies move freely
+    double cx = -vn * nx, cy = -vn * ny;
+    if (c.mu > 0.0) {
+      const double tx = relx - vn * nx, ty = rely - vn * ny, slip = std::hypot(tx, ty);
+      if (slip > 0.0) {
+        const double take = std::min(c.mu * vn, slip) / slip;  // stick when mu vn covers the slip
+        cx -= take * tx, cy -= take * ty;
       }
-      g.delta_x[k] += cx, g.delta_y[k] += cy;
-      rx += m * cx, ry += m * cy;
     }
-    // Exact momentum: whatever the corrections do not cancel, all touching bodies share.
-    const double sx = rx / mass, sy = ry / mass;
-    double after = 0.0;
-    for (int f = 0; f < fields; ++f) {
-      if (!engaged(f)) continue;
-      const std::size_t k = i + f * layer;
-      if (!held[0]) g.delta_x[k] -= sx;
-      if (!held[1]) g.delta_y[k] -= sy;
-      g.half_x[k] = held[0] ? g.half_x[k] : g.velocity_x[k] + 0.5 * g.delta_x[k];
-      g.half_y[k] = held[1] ? g.half_y[k] : g.velocity_y[k] + 0.5 * g.delta_y[k];
-      after += node_excess(g, k, dt);
-    }
-    const double work = after - before;
-    acc[0] += work;
-    acc[1] += std::hypot(rx, ry);
-    acc[2] += 1.0;
-    if (to_internal)
-      for (int f = 0; f < fields; ++f)
-        if (engaged(f)) g.contact_heat[i + f * layer] = -work / mass;
-  });
+    g.delta_x[k] += cx, g.delta_y[k] += cy;
+    r.rx += m * cx, r.ry += m * cy;
+  }
+  return r;
+}
+
+/// Exact momentum: whatever the corrections do not cancel, all touching bodies share in
+/// proportion to mass; the half-step velocity follows the increment, v^{n+1/2} = v^n + dv/2.
+/// Returns the node's energy beyond the work identity after the corrections.
+inline double share_residual(Grid& g, const ContactStep& c, std::size_t i, Held held, const Engaged& e,
+                             const Corrected& r) {
+  const double sx = r.rx / e.mass, sy = r.ry / e.mass;
+  double after = 0.0;
+  for (int f = 0; f < c.fields; ++f) {
+    if (!e.has(f)) continue;
+    const std::size_t k = i + f * c.layer;
+    if (!held.x) g.delta_x[k] -= sx;
+    if (!held.y) g.delta_y[k] -= sy;
+    g.half_x[k] = held.x ? g.half_x[k] : g.velocity_x[k] + 0.5 * g.delta_x[k];
+    g.half_y[k] = held.y ? g.half_y[k] : g.velocity_y[k] + 0.5 * g.delta_y[k];
+    after += node_excess(g, k, c.dt);
+  }
+  return after;
+}
+
+/// Step 3 at layer node i: the corrections where bodies touch, and the heat -W/m they leave
+/// for contact_heating. acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in
+/// contact.
+inline void correct_node(Grid& g, const ContactStep& c, std::size_t i, std::array<double, 3>& acc) {
+  for (int f = 0; f < c.fields; ++f) g.contact_heat[i + f * c.layer] = 0.0;
+  g.contact_mass[i] = 0.0;
+  g.contact_touching[i] = 0;
+  const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
+  if (nx == 0.0 && ny == 0.0) return;
+  const Interface n{i, g.contact_ref[i], nx, ny};
+  const std::uint64_t touching = touching_bodies(g, c, n);
+  if (touching == 0) return;
+  const Held held = held_at(g, i);
+  const Engaged e = engage(g, c, i, touching);
+  const Corrected r = remove_approach(g, c, n, held, e);
+  const double work = share_residual(g, c, i, held, e, r) - r.before;
+  acc[0] += work;
+  acc[1] += std::hypot(r.rx, r.ry);
+  acc[2] += 1.0;
+  if (c.to_internal)
+    for (int f = 0; f < c.fields; ++f)
+      if (e.has(f)) g.contact_heat[i + f * c.layer] = -work / e.mass;
+}
+
+}  // namespace
+
+void resolve_contact(Simulation& sim) {
+  Grid& g = sim.grid;
+  const ContactStep c = contact_step(sim);
+  find_interface_normals(g);
+  if (c.gap_check) scatter_contact_fronts(sim);
+  const auto sums =
+      parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) { correct_node(g, c, i, acc); });
   sim.ledger.contact_work += sums[0];
   sim.ledger.contact_impulse_residual += sums[1];
   sim.contact_nodes = static_cast<long>(sums[2]);
