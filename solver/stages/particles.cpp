@@ -1,11 +1,10 @@
 // Particle update from the half-step node velocities: density, energy, velocity, position and
 // domain, then the EOS at the new state.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <tuple>
-#include <type_traits>
 
 #include "core/errors.hpp"
 #include "core/lanes.hpp"
@@ -16,151 +15,231 @@
 #include "stages/strength.hpp"
 
 namespace inchm {
+namespace {
+
+/// The node sums of one particle (its gather of v^{n+1/2}, dv and, for a PIC share, v^n).
+struct Sums {
+  double vhx = 0, vhy = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0, vhy_area = 0;
+};
+
+/// Particle p's node sums. Pure FLIP (alpha = 1, the default) takes no PIC share, so v^n is
+/// not gathered (WithPic false): two of the six node arrays the gather reads.
+template <bool WithPic>
+inline Sums gather(const Grid& g, const ShapeCache& shape, std::size_t p) {
+  Sums r;
+  for_each_node_hoop(g, shape, p, [&](std::size_t i, double s, double dx, double dy, double sa) {
+    r.vhy_area += sa * g.half_y[i];
+    r.vhx += s * g.half_x[i];
+    r.vhy += s * g.half_y[i];
+    r.lxx += g.half_x[i] * dx;
+    r.lyy += g.half_y[i] * dy;
+    r.dvx += s * g.delta_x[i];
+    r.dvy += s * g.delta_y[i];
+    r.dv2 += s * (g.delta_x[i] * g.delta_x[i] + g.delta_y[i] * g.delta_y[i]);
+    if constexpr (WithPic) {
+      r.vnx += s * g.velocity_x[i];
+      r.vny += s * g.velocity_y[i];
+    }
+  });
+  return r;
+}
+
+/// What the update reads besides the particles, fixed for the step.
+struct ParticleStep {
+  const Grid& g;               ///< node fields v^{n+1/2} (half_*), dv (delta_*), v^n (velocity_*)
+  const ShapeCache& shape;     ///< the particles' stencils at x^n
+  const Geometry& geometry;    ///< the hoop term and the volume weight
+  double dt;                   ///< time step [us]
+  double alpha;                ///< FLIP share of the velocity update (1: pure FLIP)
+  double max_half;             ///< cap on a domain's half-width [cm]
+  bool smoothing_to_internal;  ///< the PIC blend's kinetic-energy loss goes to internal energy
+  bool mismatch_to_internal;   ///< the FLIP transfer mismatch goes to internal energy
+  bool gimp;                   ///< the particles' domains (half_x, half_y) deform with the flow
+};
+
+/// The step's settings. With the re-projected half-step velocity the work already equals the
+/// particles' FLIP kinetic-energy change (stages/reprojection.cpp): there is no mismatch to
+/// return.
+ParticleStep particle_step(const Simulation& sim) {
+  const auto& s = sim.settings;
+  return {sim.grid,
+          sim.shape,
+          sim.geometry,
+          sim.dt,
+          s.flip,
+          s.max_half_width,
+          s.smoothing_to_internal,
+          !s.reprojected_half_step,
+          s.shape == ShapeKind::Gimp};
+}
+
+/// The node sums of N particles, one per lane (N = 2: one per Pair lane, core/lanes.hpp).
+template <std::size_t N>
+struct LaneSums {
+  Lanes<N> vhx, vhy, lxx, lyy, dvx, dvy, dv2, vnx, vny, vhy_area;
+};
+
+/// The gathers of the particles p, packed into lanes.
+template <std::size_t N, bool WithPic>
+inline LaneSums<N> gather_lanes(const ParticleStep& s, const std::array<std::size_t, N>& p) {
+  std::array<Sums, N> sum;
+  for (std::size_t k = 0; k < N; ++k) sum[k] = gather<WithPic>(s.g, s.shape, p[k]);
+  auto lanes = [&](double Sums::*field) {
+    if constexpr (N == 1) return sum[0].*field;
+    else return Pair{sum[0].*field, sum[1].*field};
+  };
+  return {lanes(&Sums::vhx), lanes(&Sums::vhy), lanes(&Sums::lxx), lanes(&Sums::lyy), lanes(&Sums::dvx),
+          lanes(&Sums::dvy), lanes(&Sums::dv2), lanes(&Sums::vnx), lanes(&Sums::vny), lanes(&Sums::vhy_area)};
+}
+
+/// A particle's new velocity: the FLIP update f = u^n + dv_p and the blend u with PIC.
+template <class T>
+struct Velocity {
+  T fx, fy, ux, uy;
+};
+
+/// Velocity: FLIP increment, blended with PIC (v^n_p + dv_p) by (1 - alpha).
+template <std::size_t N, bool WithPic>
+inline Velocity<Lanes<N>> new_velocity(const ParticleStep& s, const ParticleStore& ps,
+                                       const std::array<std::size_t, N>& p, const LaneSums<N>& v) {
+  using T = Lanes<N>;
+  const T fx = load<N>(ps.u.data(), p) + v.dvx, fy = load<N>(ps.w.data(), p) + v.dvy;
+  Velocity<T> r{fx, fy, fx, fy};
+  if constexpr (WithPic) {
+    const T px = v.vnx + v.dvx, py = v.vny + v.dvy;
+    r.ux = s.alpha * fx + (1.0 - s.alpha) * px, r.uy = s.alpha * fy + (1.0 - s.alpha) * py;
+  }
+  return r;
+}
+
+/// The new specific internal energy and the terms the ledger books (acc 0 to 3).
+template <class T>
+struct Energy {
+  T e, mismatch, smoothing, floor_energy;
+  decltype(T{} < 0.0) floored;  ///< e fell below zero and was raised to it
+};
+
+/// The energy e after the work term, plus the kinetic energy the grid gained but the FLIP
+/// transfer did not give this particle (sum_i S_ip |dv_i|^2 - |dv_p|^2 >= 0) and, if so set,
+/// what the PIC blend took from the FLIP velocity; floored at zero.
+template <std::size_t N>
+inline Energy<Lanes<N>> settle_energy(const ParticleStep& s, Lanes<N> e, Lanes<N> m, const LaneSums<N>& v,
+                                      const Velocity<Lanes<N>>& u) {
+  using T = Lanes<N>;
+  const T mismatch = s.mismatch_to_internal ? 0.5 * m * (v.dv2 - (v.dvx * v.dvx + v.dvy * v.dvy)) : T{} + 0.0;
+  const T smoothing = 0.5 * m * ((u.fx * u.fx + u.fy * u.fy) - (u.ux * u.ux + u.uy * u.uy));
+  e += mismatch / m;
+  if (s.smoothing_to_internal) e += smoothing / m;
+  const auto floored = e < 0.0;
+  const T floor_energy = -e * m;
+  return {select(floored, T{} + 0.0, e), mismatch, smoothing, floor_energy, floored};
+}
+
+/// Domain: stretch with the diagonal velocity gradient, then rescale so that its area matches
+/// the particle volume exactly; no half-width beyond max_half.
+template <std::size_t N>
+inline void reshape_domain(const ParticleStep& s, ParticleStore& ps, const std::array<std::size_t, N>& p,
+                           const LaneSums<N>& v, Lanes<N> volume, Lanes<N> y_new) {
+  using T = Lanes<N>;
+  const T hx = load<N>(ps.half_x.data(), p) * (1.0 + s.dt * v.lxx),
+          hy = load<N>(ps.half_y.data(), p) * (1.0 + s.dt * v.lyy);
+  const T area = volume / s.geometry.volume_weight(y_new);
+  const T scale = lane_sqrt(area / (4.0 * hx * hy));
+  const T sx = hx * scale, sy = hy * scale;
+  store<N>(ps.half_x.data(), p, select(s.max_half < sx, T{} + s.max_half, sx));  // std::min(sx, max_half)
+  store<N>(ps.half_y.data(), p, select(s.max_half < sy, T{} + s.max_half, sy));
+}
+
+/// Whether particle q's new state is usable (positive volume and domain, finite values).
+inline bool healthy(const ParticleStore& ps, std::size_t q) {
+  return ps.volume[q] > 0.0 && std::isfinite(ps.energy[q]) && std::isfinite(ps.u[q] + ps.w[q]) &&
+         std::isfinite(ps.x[q] + ps.y[q]) && ps.half_x[q] > 0.0 && ps.half_y[q] > 0.0;
+}
+
+/// The ledger terms of the particles p, lane 0's then lane 1's. acc: 0 transfer mismatch,
+/// 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles.
+template <std::size_t N>
+inline void tally(const ParticleStore& ps, const std::array<std::size_t, N>& p, const Energy<Lanes<N>>& t,
+                  std::array<double, 5>& acc) {
+  for (std::size_t k = 0; k < N; ++k) {
+    acc[0] += lane_of(t.mismatch, k);
+    acc[1] += lane_of(t.smoothing, k);
+    if (lane_of(t.floored, k)) {
+      acc[2] += lane_of(t.floor_energy, k);
+      acc[3] += 1.0;
+    }
+    if (!healthy(ps, p[k])) acc[4] += 1.0;
+  }
+}
+
+/// The update of N particles at once (N = 2: one per Pair lane, core/lanes.hpp; the same
+/// operations as one at a time, so the same bits).
+template <std::size_t N, bool WithPic>
+inline void update_lanes(const ParticleStep& s, ParticleStore& ps, const std::array<std::size_t, N>& p,
+                         std::array<double, 5>& acc) {
+  using T = Lanes<N>;
+  const LaneSums<N> v = gather_lanes<N, WithPic>(s, p);
+  const T y = load<N>(ps.y.data(), p);
+  const T hoop_rate = s.geometry.hoop(y) * v.vhy_area;
+  const T div = v.lxx + v.lyy + hoop_rate;
+  const T m = load<N>(ps.mass.data(), p);
+  const T volume_n = load<N>(ps.volume.data(), p);
+  // Work of the node forces on this particle, with the very operator that moved the nodes.
+  const T e = load<N>(ps.energy.data(), p) - s.dt * volume_n * load<N>(ps.stress_half.data(), p) * div / m;
+  const Velocity<T> u = new_velocity<N, WithPic>(s, ps, p, v);
+  const Energy<T> t = settle_energy<N>(s, e, m, v, u);
+  store<N>(ps.energy.data(), p, t.e);
+  store<N>(ps.u.data(), p, u.ux);
+  store<N>(ps.w.data(), p, u.uy);
+  // Volume change dV = dt V^n div v^{n+1/2}: exactly the volume the work term above used, so
+  // dE = -sigma* dV / m holds to round-off (thermodynamic consistency), and in 1D it is the
+  // exact Jacobian of the position update x^{n+1} = x^n + dt v^{n+1/2}(x^n).
+  const T volume = volume_n * (1.0 + s.dt * div);
+  store<N>(ps.volume.data(), p, volume);
+  store<N>(ps.density.data(), p, m / volume);
+  store<N>(ps.x.data(), p, load<N>(ps.x.data(), p) + s.dt * v.vhx);
+  const T y_new = y + s.dt * v.vhy;
+  store<N>(ps.y.data(), p, y_new);
+  if (s.gimp) reshape_domain<N>(s, ps, p, v, volume, y_new);
+  tally<N>(ps, p, t, acc);
+}
+
+/// update_lanes over all particles, two at a time (the last one alone when the count is odd).
+template <bool WithPic>
+std::array<double, 5> update_all(const ParticleStep& s, ParticleStore& ps) {
+  const std::size_t n = ps.size(), pairs = n / 2;
+  auto sums = parallel_sums<5>(pairs, [&](std::size_t k, std::array<double, 5>& acc) {
+    update_lanes<2, WithPic>(s, ps, std::array<std::size_t, 2>{2 * k, 2 * k + 1}, acc);
+  });
+  if (n % 2 == 1) update_lanes<1, WithPic>(s, ps, std::array<std::size_t, 1>{n - 1}, sums);
+  return sums;
+}
+
+/// Rare path (update_all counted a bad particle): throw for the first one in order, so the
+/// message is deterministic.
+void throw_first_bad_particle(const Simulation& sim) {
+  const auto& ps = sim.particles;
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    if (healthy(ps, p)) continue;
+    std::ostringstream os;
+    os << "particle " << ps.id[p] << " (material " << sim.materials[ps.material[p]].name << ") at (" << ps.x[p] << ", "
+       << ps.y[p] << ") cm went bad at step " << sim.step + 1 << ": volume " << ps.volume[p] << ", density "
+       << ps.density[p] << ", energy " << ps.energy[p] << ", velocity (" << ps.u[p] << ", " << ps.w[p] << ")";
+    throw NumericalFailure(os.str());
+  }
+}
+
+}  // namespace
 
 void update_particles(Simulation& sim) {
-  auto& ps = sim.particles;
-  const Grid& g = sim.grid;
-  const double dt = sim.dt;
-  const double alpha = sim.settings.flip;
-  const bool smoothing_to_internal = sim.settings.smoothing_to_internal;
-  const double max_half = sim.settings.max_half_width;
-  const bool gimp = sim.settings.shape == ShapeKind::Gimp;
-  // With the re-projected half-step velocity the work already equals the particles' FLIP
-  // kinetic-energy change (stages/reprojection.cpp): there is no mismatch to return.
-  const bool mismatch_to_internal = !sim.settings.reprojected_half_step;
-  const std::size_t n = ps.size();
-
-  // The node sums of one particle (its gather of v^{n+1/2}, dv and, for a PIC share, v^n).
-  struct Sums {
-    double vhx = 0, vhy = 0, lxx = 0, lyy = 0, dvx = 0, dvy = 0, dv2 = 0, vnx = 0, vny = 0, vhy_area = 0;
-  };
-  // Pure FLIP (alpha = 1, the default) takes no PIC share, so v^n is not gathered: two of the
-  // six node arrays the gather reads.
-  const bool pic_share = alpha != 1.0;
-  auto gather = [&](std::size_t p, auto with_pic) {
-    Sums r;
-    for_each_node_hoop(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy, double sa) {
-      r.vhy_area += sa * g.half_y[i];
-      r.vhx += s * g.half_x[i];
-      r.vhy += s * g.half_y[i];
-      r.lxx += g.half_x[i] * dx;
-      r.lyy += g.half_y[i] * dy;
-      r.dvx += s * g.delta_x[i];
-      r.dvy += s * g.delta_y[i];
-      r.dv2 += s * (g.delta_x[i] * g.delta_x[i] + g.delta_y[i] * g.delta_y[i]);
-      if constexpr (decltype(with_pic)::value) {
-        r.vnx += s * g.velocity_x[i];
-        r.vny += s * g.velocity_y[i];
-      }
-    });
-    return r;
-  };
-  // The update of N particles at once (N = 2: one per Pair lane, core/lanes.hpp; the same
-  // operations as one at a time, so the same bits); acc gets lane 0's terms, then lane 1's.
-  // acc: 0 transfer mismatch, 1 smoothing dissipation, 2 floor energy, 3 floor count, 4 bad particles
-  auto update = [&](const auto& p, std::array<double, 5>& acc, auto with_pic) {
-    constexpr std::size_t N = std::tuple_size_v<std::decay_t<decltype(p)>>;
-    using T = Lanes<N>;
-    std::array<Sums, N> sum;
-    for (std::size_t k = 0; k < N; ++k) sum[k] = gather(p[k], with_pic);
-    auto lanes = [&](double Sums::*field) {
-      if constexpr (N == 1) return sum[0].*field;
-      else return Pair{sum[0].*field, sum[1].*field};
-    };
-    const T vhx = lanes(&Sums::vhx), vhy = lanes(&Sums::vhy), lxx = lanes(&Sums::lxx), lyy = lanes(&Sums::lyy);
-    const T dvx = lanes(&Sums::dvx), dvy = lanes(&Sums::dvy), dv2 = lanes(&Sums::dv2);
-    const T vhy_area = lanes(&Sums::vhy_area);
-    const T y = load<N>(ps.y.data(), p);
-    const T hoop_rate = sim.geometry.hoop(y) * vhy_area;
-    const T div = lxx + lyy + hoop_rate;
-    const T m = load<N>(ps.mass.data(), p);
-    const T volume_n = load<N>(ps.volume.data(), p);
-
-    // Work of the node forces on this particle, with the very operator that moved the nodes.
-    T e = load<N>(ps.energy.data(), p) - dt * volume_n * load<N>(ps.stress_half.data(), p) * div / m;
-
-    // Velocity: FLIP increment, blended with PIC by (1 - alpha).
-    const T fx = load<N>(ps.u.data(), p) + dvx, fy = load<N>(ps.w.data(), p) + dvy;
-    T ux = fx, uy = fy;
-    if constexpr (decltype(with_pic)::value) {
-      const T px = lanes(&Sums::vnx) + dvx, py = lanes(&Sums::vny) + dvy;
-      ux = alpha * fx + (1.0 - alpha) * px, uy = alpha * fy + (1.0 - alpha) * py;
-    }
-    // Kinetic energy the grid gained but the FLIP transfer did not give this particle
-    // (sum_i S_ip |dv_i|^2 - |dv_p|^2 >= 0): returned to its internal energy.
-    const T mismatch = mismatch_to_internal ? 0.5 * m * (dv2 - (dvx * dvx + dvy * dvy)) : T{} + 0.0;
-    const T smoothing = 0.5 * m * ((fx * fx + fy * fy) - (ux * ux + uy * uy));
-    e += mismatch / m;
-    if (smoothing_to_internal) e += smoothing / m;
-    const auto floored = e < 0.0;
-    const T floor_energy = -e * m;
-    e = select(floored, T{} + 0.0, e);
-    store<N>(ps.energy.data(), p, e);
-    store<N>(ps.u.data(), p, ux);
-    store<N>(ps.w.data(), p, uy);
-
-    // Volume change dV = dt V^n div v^{n+1/2}: exactly the volume the work term above used, so
-    // dE = -sigma* dV / m holds to round-off (thermodynamic consistency), and in 1D it is the
-    // exact Jacobian of the position update x^{n+1} = x^n + dt v^{n+1/2}(x^n).
-    const T volume = volume_n * (1.0 + dt * div);
-    store<N>(ps.volume.data(), p, volume);
-    store<N>(ps.density.data(), p, m / volume);
-
-    store<N>(ps.x.data(), p, load<N>(ps.x.data(), p) + dt * vhx);
-    const T y_new = y + dt * vhy;
-    store<N>(ps.y.data(), p, y_new);
-
-    if (gimp) {
-      // Domain: stretch with the diagonal velocity gradient, then rescale so that its area
-      // matches the particle volume exactly.
-      const T hx = load<N>(ps.half_x.data(), p) * (1.0 + dt * lxx),
-              hy = load<N>(ps.half_y.data(), p) * (1.0 + dt * lyy);
-      const T area = volume / sim.geometry.volume_weight(y_new);
-      const T scale = lane_sqrt(area / (4.0 * hx * hy));
-      const T sx = hx * scale, sy = hy * scale;
-      store<N>(ps.half_x.data(), p, select(max_half < sx, T{} + max_half, sx));  // std::min(sx, max_half)
-      store<N>(ps.half_y.data(), p, select(max_half < sy, T{} + max_half, sy));
-    }
-    for (std::size_t k = 0; k < N; ++k) {
-      const std::size_t q = p[k];
-      acc[0] += lane_of(mismatch, k);
-      acc[1] += lane_of(smoothing, k);
-      if (lane_of(floored, k)) {
-        acc[2] += lane_of(floor_energy, k);
-        acc[3] += 1.0;
-      }
-      if (!(ps.volume[q] > 0.0) || !std::isfinite(ps.energy[q]) || !std::isfinite(ps.u[q] + ps.w[q]) ||
-          !std::isfinite(ps.x[q] + ps.y[q]) || !(ps.half_x[q] > 0.0 && ps.half_y[q] > 0.0))
-        acc[4] += 1.0;
-    }
-  };
-  const std::size_t pairs = n / 2;
-  auto run = [&](auto with_pic) {
-    auto sums = parallel_sums<5>(pairs, [&](std::size_t k, std::array<double, 5>& acc) {
-      update(std::array<std::size_t, 2>{2 * k, 2 * k + 1}, acc, with_pic);
-    });
-    if (n % 2 == 1) update(std::array<std::size_t, 1>{n - 1}, sums, with_pic);
-    return sums;
-  };
-  const auto sums = pic_share ? run(std::true_type{}) : run(std::false_type{});
+  const ParticleStep s = particle_step(sim);
+  const auto sums = s.alpha != 1.0 ? update_all<true>(s, sim.particles) : update_all<false>(s, sim.particles);
   sim.ledger.transfer_mismatch += sums[0];
   sim.ledger.smoothing_dissipation += sums[1];
-  if (!smoothing_to_internal) sim.ledger.smoothing_to_ledger += sums[1];
+  if (!s.smoothing_to_internal) sim.ledger.smoothing_to_ledger += sums[1];
   sim.ledger.energy_floor_added += sums[2];
   sim.ledger.energy_floor_count += static_cast<long>(sums[3]);
-  if (sums[4] > 0.0) {
-    // Rare path: find the first bad particle in order, so the message is deterministic.
-    for (std::size_t p = 0; p < n; ++p) {
-      if (ps.volume[p] > 0.0 && std::isfinite(ps.energy[p]) && std::isfinite(ps.u[p] + ps.w[p]) &&
-          std::isfinite(ps.x[p] + ps.y[p]) && ps.half_x[p] > 0.0 && ps.half_y[p] > 0.0)
-        continue;
-      std::ostringstream os;
-      os << "particle " << ps.id[p] << " (material " << sim.materials[ps.material[p]].name << ") at (" << ps.x[p]
-         << ", " << ps.y[p] << ") cm went bad at step " << sim.step + 1 << ": volume " << ps.volume[p] << ", density "
-         << ps.density[p] << ", energy " << ps.energy[p] << ", velocity (" << ps.u[p] << ", " << ps.w[p] << ")";
-      throw NumericalFailure(os.str());
-    }
-  }
+  if (sums[4] > 0.0) throw_first_bad_particle(sim);
 }
 
 void equation_of_state(Simulation& sim) { sim.evaluate_eos(); }
