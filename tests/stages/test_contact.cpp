@@ -1,4 +1,4 @@
-// Contact between bodies (M6, solver/stages/contact.cpp): each body on its own velocity field.
+// Contact between bodies (M6, solver/processes/contact/contact_stages.cpp): each body on its own velocity field.
 // - A closed box with an elastoplastic disc thrown into a plate: energy (with the contact's
 //   heat or its ledger term) and momentum (against the walls' impulse) to round-off, planar and
 //   axisymmetric, with and without friction; the contact did act.

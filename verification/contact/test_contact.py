@@ -1,5 +1,5 @@
 """Contact between bodies (M6): bodies on their own velocity fields meet, slide and separate.
-See README.md; the algorithm is in solver/stages/contact.cpp.
+See README.md; the algorithm is in solver/processes/contact/contact_stages.cpp.
 
 - bar_rebound.toml: two identical elastic bars meet head on at +-v. Linear elastic theory
   (uniaxial strain): the contact force is constant for 2 L / c_L, so each bar's momentum falls
@@ -55,7 +55,7 @@ runs.register("contact_bar_stuck", str(CONTROL), tier="quick")
 # cell of the ladder (the seeding fills whole sub-cells) and 2 cells at the finest: without the
 # gap check the bars share nodes from the start.
 GAP = 0.02                        # cm
-GAP_TOLERANCE = 0.01              # cells: the [contact] default (solver/stages/contact.cpp)
+GAP_TOLERANCE = 0.01              # cells: the [contact] default (solver/processes/contact/contact_stages.cpp)
 _gapped = [f"bodies.1.shape.x_min={3.0 + GAP!r}", f"bodies.1.shape.x_max={5.0 + GAP!r}", "run.end_time=20.0"]
 for _c in QUICK_CELLS:
     runs.register(f"contact_gap_h{_c:g}", str(BAR), sets=[f"grid.cell={_c!r}"] + _gapped, tier="quick")

@@ -12,7 +12,7 @@ namespace inchm {
 
 ProcessSpec contact_process();
 
-/// Contact's stages (stages/contact.cpp).
+/// Contact's stages (processes/contact/contact_stages.cpp).
 void project_mass_gradient(Simulation& sim);  ///< sum_p m_p grad S_ip per field: the bodies' interface normals
 void resolve_contact(Simulation& sim);        ///< approaching normal velocities equalised, friction
 void contact_heating(Simulation& sim);        ///< the contact's kinetic-energy loss into the particles' E
