@@ -419,7 +419,7 @@ void read_body_force(Scene& s, const toml::table& root) {
                                                   s.body_force_type + "\"");
   s.body_force = read_block(t, s.body_force_type == "gravity" ? specs::gravity() : specs::manufactured_wave(), s.file,
                             "body_force");
-  make_body_force(s);
+  s.body_force_model = make_body_force(s);  // checked against the rest of the scene here, built once
 }
 
 /// The optional [contact]: its presence gives every body its own velocity field (2 to 64 bodies).

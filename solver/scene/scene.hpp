@@ -20,6 +20,7 @@
 namespace inchm {
 class Eos;
 class StrengthModel;
+class BodyForce;
 }  // namespace inchm
 
 namespace inchm::scene {
@@ -86,7 +87,8 @@ struct Scene {
   ShapeKind shape = ShapeKind::Gimp;
   std::array<BoundarySetting, 4> sides{};
   std::vector<std::string> material_names;
-  std::vector<MaterialModels> material_models;  ///< per material, as material_names
+  std::vector<MaterialModels> material_models;        ///< per material, as material_names
+  std::shared_ptr<const BodyForce> body_force_model;  ///< [body_force]; null without one
   std::vector<BodySetting> bodies;
 
   const BoundarySetting& side(Side s) const { return sides[static_cast<int>(s)]; }

@@ -14,7 +14,7 @@ namespace {
 
 class BodyForceProcess final : public Process {
  public:
-  BodyForceProcess(Simulation& sim, std::unique_ptr<BodyForce> model) : model_(std::move(model)) {
+  BodyForceProcess(Simulation& sim, std::shared_ptr<const BodyForce> model) : model_(std::move(model)) {
     sim.particles.has_labels = model_->needs_labels();
   }
 
@@ -113,9 +113,9 @@ class BodyForceProcess final : public Process {
     sim.ledger["body_force_impulse_y"] += sim.dt * sums[2];
   }
 
-  std::unique_ptr<BodyForce> model_;
-  std::vector<double> gx_, gy_;          ///< particle accelerations at t^{n+1/2} [cm/us^2]
-  std::vector<double> node_x_, node_y_;  ///< f_body,i = sum_p S_ip m_p g_p [g cm/us^2]
+  std::shared_ptr<const BodyForce> model_;  ///< built once by the scene loader
+  std::vector<double> gx_, gy_;             ///< particle accelerations at t^{n+1/2} [cm/us^2]
+  std::vector<double> node_x_, node_y_;     ///< f_body,i = sum_p S_ip m_p g_p [g cm/us^2]
 };
 
 }  // namespace
@@ -129,9 +129,9 @@ ProcessSpec body_force_process() {
        {"body_force_impulse_x", "g cm/us", "impulse of the body force, dt sum_i f_body,i, x", Budget::MomentumX, +1,
         false, "body_force"},
        {"body_force_impulse_y", "g cm/us", "impulse of the body force, y", Budget::MomentumY, +1, false, "body_force"}},
-      [](const scene::Scene& s) { return !s.body_force_type.empty(); },
+      [](const scene::Scene& s) { return s.body_force_model != nullptr; },
       [](Simulation& sim) -> std::unique_ptr<Process> {
-        return std::make_unique<BodyForceProcess>(sim, make_body_force(sim.scene()));
+        return std::make_unique<BodyForceProcess>(sim, sim.scene().body_force_model);
       }};
 }
 
