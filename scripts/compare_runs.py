@@ -328,6 +328,8 @@ def parse_args(argv):
     parser.add_argument("--allow-added", action="store_true",
                         help="what only the new run writes (datasets, attributes, summary keys, history "
                              "columns) is a note, not a difference: for a deliberate extension of the output")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="--set KEY=VALUE for both binaries (a variant of every scene)")
     parser.add_argument("--extra-set", action="append", default=[], metavar="KEY=VALUE",
                         help="--set KEY=VALUE for the new binary only (negative tests)")
     parser.add_argument("scenes", nargs="*", type=Path, help="scene files (default: all)")
@@ -341,8 +343,8 @@ def parse_args(argv):
             parser.error(f"not an executable: {binary}")
     if args.jobs < 1 or args.max_steps < 1 or min(args.threads) < 1:
         parser.error("--jobs, --max-steps and --threads must be positive")
-    if any("=" not in item for item in args.extra_set):
-        parser.error("--extra-set expects KEY=VALUE")
+    if any("=" not in item for item in args.extra_set + args.set):
+        parser.error("--set and --extra-set expect KEY=VALUE")
     missing = [str(s) for s in args.scenes if not s.is_file()]
     if missing:
         parser.error(f"no such scene: {', '.join(missing)}")
@@ -408,7 +410,7 @@ def main(argv):
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         def submit(side, scene, threads):
             """Queue one run; its future gives (exit status, wall s, reused, out folder)."""
-            binary, extra = (args.base, []) if side == "base" else (args.new, args.extra_set)
+            binary, extra = (args.base, args.set) if side == "base" else (args.new, args.set + args.extra_set)
             out = args.work / side / str(scene).lstrip("/") / f"t{threads}"
             argv = run_args(scene, threads, args.max_steps, extra)
             reuse = side == "base" and args.reuse_base

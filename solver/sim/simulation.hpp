@@ -86,9 +86,6 @@ class Simulation {
   void index_materials();
   /// Per-thread scratch for deterministic node scatters.
   std::vector<double> scatter_buffer;
-  /// m_i (P I dv)_i per node (numerics.half_step_velocity = "reprojected";
-  /// processes/reprojection/reprojection_stage.cpp).
-  std::vector<double> reprojected_x, reprojected_y;
 
  private:
   const scene::Scene* scene_;

@@ -28,10 +28,13 @@ class ReprojectionProcess final : public Process {
     return {{{"reproject_half_step",
               "v^{n+1/2} = v^n + P I dv / 2 at free node components (the midpoint of successive projected "
               "velocities); ledger terms of non-free nodes rebooked",
-              &reproject_half_step,
+              [this](Simulation& s) { reproject_half_step(s, px_, py_); },
               {reads, writes, {"particles.rho_work", "particles.sound_work"}}},
              {Placement::Where::After, {"resolve_contact", "advance_nodes"}}}};
   }
+
+ private:
+  std::vector<double> px_, py_;  ///< m_i (P I dv)_i per node [g cm/us]
 };
 
 }  // namespace

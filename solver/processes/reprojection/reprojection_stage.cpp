@@ -27,7 +27,7 @@
 
 namespace inchm {
 
-void reproject_half_step(Simulation& sim) {
+void reproject_half_step(Simulation& sim, std::vector<double>& px, std::vector<double>& py) {
   auto& ps = sim.particles;
   Grid& g = sim.grid;
   const std::size_t n = ps.size();
@@ -49,8 +49,6 @@ void reproject_half_step(Simulation& sim) {
     iy[p] = ay;
   }
   // m_i (P I dv)_i = sum_p S_ip m_p (I dv)_p.
-  auto& px = sim.reprojected_x;
-  auto& py = sim.reprojected_y;
   px.resize(nodes);
   py.resize(nodes);
   scatter_to_nodes<2>(n, nodes, {px.data(), py.data()}, sim.scatter_buffer,
