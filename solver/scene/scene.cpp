@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "eos/eos.hpp"
+#include "fracture/fracture.hpp"
 #include "monitors/monitor.hpp"
 #include "scene/registry.hpp"
 #include "scene/scene_specs.hpp"
@@ -315,7 +316,7 @@ void read_material_models(Scene& s, const toml::table& material, const std::stri
   const auto& eos_table = sub_table(material, "eos", path, s.file);
   const auto& eos = registered_type(eos_table, eos_registry(), path + ".eos.type", "EOS type", s.file);
   s.eos_blocks.push_back(read_block(eos_table, *eos.spec, s.file, path + ".eos"));
-  MaterialModels models{eos.make(s.eos_blocks.back()), nullptr};
+  MaterialModels models{eos.make(s.eos_blocks.back()), nullptr, nullptr};
   std::optional<Block> strength_block;
   if (material.get("strength")) {
     const auto& table = sub_table(material, "strength", path, s.file);
@@ -325,6 +326,15 @@ void read_material_models(Scene& s, const toml::table& material, const std::stri
     models.strength = strength.make(*strength_block, *models.eos);
   }
   s.strength_blocks.push_back(std::move(strength_block));
+  std::optional<Block> fracture_block;
+  if (material.get("fracture")) {
+    const auto& table = sub_table(material, "fracture", path, s.file);
+    const auto& fracture =
+        registered_type(table, fracture_registry(), path + ".fracture.type", "fracture model", s.file);
+    fracture_block = read_block(table, *fracture.spec, s.file, path + ".fracture");
+    models.fracture = fracture.make(*fracture_block);
+  }
+  s.fracture_blocks.push_back(std::move(fracture_block));
   s.material_models.push_back(std::move(models));
 }
 
@@ -338,7 +348,7 @@ void read_materials(Scene& s, const toml::table& root) {
   for (std::size_t k = 0; k < mat_array.size(); ++k) {
     const auto& t = *mat_array.get(k)->as_table();
     const std::string path = "materials." + std::to_string(k);
-    Block mb = read_block(t, specs::material(), s.file, path, {"eos", "strength"});
+    Block mb = read_block(t, specs::material(), s.file, path, {"eos", "strength", "fracture"});
     const std::string& name = mb.text("name");
     if (std::find(s.material_names.begin(), s.material_names.end(), name) != s.material_names.end())
       mb.fail("name", "duplicate material name '" + name + "'");
@@ -485,6 +495,7 @@ std::string Scene::effective_toml() const {
     os << "\n[[materials]]\n" << material_blocks[k].to_toml();
     os << "[materials.eos]\n" << eos_blocks[k].to_toml();
     if (strength_blocks[k]) os << "[materials.strength]\n" << strength_blocks[k]->to_toml();
+    if (fracture_blocks[k]) os << "[materials.fracture]\n" << fracture_blocks[k]->to_toml();
   }
   // Shapes are listed in reading order; each body's shape blocks follow it (subtractions after
   // their parent), so the nesting can be rebuilt from the paths.
@@ -513,6 +524,8 @@ std::string scene_reference_markdown() {
   for (const auto& [name, entry] : eos_registry()) os << block_reference_markdown(*entry.spec);
   os << "Optional `[materials.strength]` sub-table (absent: no strength, the material is a fluid), one of:\n\n";
   for (const auto& [name, entry] : strength_registry()) os << block_reference_markdown(*entry.spec);
+  os << "Optional `[materials.fracture]` sub-table (absent: the material never fails), one of:\n\n";
+  for (const auto& [name, entry] : fracture_registry()) os << block_reference_markdown(*entry.spec);
   for (const BlockSpec* b : {&specs::body(), &specs::rectangle(), &specs::disc(), &specs::polygon()})
     os << block_reference_markdown(*b);
   os << "A shape may subtract others: `[[bodies.shape.subtract]]` tables with the same keys as a shape.\n";

@@ -20,6 +20,7 @@
 namespace inchm {
 class Eos;
 class StrengthModel;
+class FractureModel;
 }  // namespace inchm
 
 namespace inchm::scene {
@@ -64,6 +65,7 @@ struct BodySetting {
 struct MaterialModels {
   std::shared_ptr<const Eos> eos;
   std::shared_ptr<const StrengthModel> strength;  ///< null: no strength (a fluid)
+  std::shared_ptr<const FractureModel> fracture;  ///< null: the material never fails
 };
 
 struct Scene {
@@ -73,6 +75,8 @@ struct Scene {
   std::vector<Block> material_blocks, eos_blocks, body_blocks, shape_blocks;
   /// [materials.strength] per material; empty where the material has no strength (a fluid).
   std::vector<std::optional<Block>> strength_blocks;
+  /// [materials.fracture] per material; empty where the material never fails.
+  std::vector<std::optional<Block>> fracture_blocks;
   Block body_force;                   ///< [body_force], when body_force_type is not empty
   std::string body_force_type;        ///< "gravity" | "manufactured_wave" | "" (none)
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)

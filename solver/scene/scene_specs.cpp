@@ -113,7 +113,8 @@ const BlockSpec& material() {
   static const BlockSpec s{
       "materials",
       "A material: a name, an EOS sub-table [materials.eos] with its type and, for a solid, a strength sub-table "
-      "[materials.strength] with its type (absent: a fluid, no stress deviator).",
+      "[materials.strength] with its type (absent: a fluid, no stress deviator) and, where it can break, a fracture "
+      "sub-table [materials.fracture] with its type (absent: it never fails).",
       {text("name", "", "material name, used by bodies")}};
   return s;
 }

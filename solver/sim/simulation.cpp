@@ -31,7 +31,7 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   // The models were built (and validated) once by the scene loader; every Simulation shares them.
   for (std::size_t k = 0; k < scene.material_names.size(); ++k) {
     const auto& models = scene.material_models[k];
-    materials.push_back({scene.material_names[k], models.eos, {}, models.strength});
+    materials.push_back({scene.material_names[k], models.eos, {}, models.strength, models.fracture});
   }
   for (const auto& t : core_ledger_terms()) ledger.add(t);
   for (const auto& spec : registry) {

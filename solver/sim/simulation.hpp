@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eos/eos.hpp"
+#include "fracture/fracture.hpp"
 #include "grid/geometry.hpp"
 #include "grid/grid.hpp"
 #include "particles/particle_store.hpp"
@@ -26,6 +27,7 @@ struct Material {
   std::shared_ptr<const Eos> eos;                 ///< shared with the scene (Scene::material_models)
   std::vector<std::int32_t> particles;            ///< indices of this material's particles (for batched calls)
   std::shared_ptr<const StrengthModel> strength;  ///< [materials.strength]; null: no strength (a fluid)
+  std::shared_ptr<const FractureModel> fracture;  ///< [materials.fracture]; null: it never fails
 };
 
 /// Scheme settings resolved from the scene.
