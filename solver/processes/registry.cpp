@@ -4,6 +4,7 @@
 // terms and snapshot datasets are listed.
 #include "processes/body_force/body_force_process.hpp"
 #include "processes/contact/contact_process.hpp"
+#include "processes/fracture/fracture_process.hpp"
 #include "processes/process.hpp"
 #include "processes/reprojection/reprojection_process.hpp"
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
@@ -13,7 +14,8 @@ namespace inchm {
 
 const ProcessRegistry& process_registry() {
   static const ProcessRegistry registry{
-      body_force_process(), contact_process(), reprojection_process(), strength_process(), shock_smoothing_process(),
+      body_force_process(), contact_process(),  reprojection_process(),
+      strength_process(),   fracture_process(), shock_smoothing_process(),
   };
   return registry;
 }

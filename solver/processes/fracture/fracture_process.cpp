@@ -1,0 +1,151 @@
+// The fracture process: the failure test after the EOS, and the failed particles' stress
+// release before the node forces (processes/fracture/fracture_process.hpp).
+#include "processes/fracture/fracture_process.hpp"
+
+#include <algorithm>
+
+#include "fracture/fracture.hpp"
+#include "scene/scene.hpp"
+#include "sim/simulation.hpp"
+
+namespace inchm {
+namespace {
+
+using W = Placement::Where;
+
+class FractureProcess final : public Process {
+ public:
+  explicit FractureProcess(Simulation& sim)
+      : damage_(sim.particles.add_process_field("damage")),
+        solid_volume_(sim.particles.add_process_field("solid_volume")) {}
+
+  std::vector<PlacedStage> stages(const Simulation& sim) override {
+    const bool solid = sim.particles.has_strength;
+    std::vector<std::string> test_reads{"particles.pressure", "particles.volume", "particles.damage",
+                                        "particles.solid_volume"};
+    std::vector<std::string> test_writes{"particles.pressure", "particles.damage", "particles.solid_volume"};
+    std::vector<std::string> release_reads{"particles.damage", "particles.stress_half", "particles.visc_q"};
+    std::vector<std::string> release_writes{"particles.stress_half"};
+    if (solid) {
+      test_reads.insert(test_reads.end(), {"particles.deviator", "particles.shear_modulus"});
+      test_writes.push_back("particles.deviator");
+      release_reads.push_back("particles.deviator_half");
+      release_writes.push_back("particles.deviator_half");
+    }
+    std::vector<PlacedStage> out;
+    out.push_back({{"fracture_test",
+                    "instant fracture on the new state; failed particles: P >= 0 (no tension), S = 0",
+                    [this](Simulation& s) { test(s); },
+                    {test_reads, test_writes, {}}},
+                   {W::After, {"strength_state", "equation_of_state"}}});
+    out.push_back({{"fracture_release",
+                    "failed particles carry no tension and no shear in the force and the work: P* >= 0, S* = 0",
+                    [this](Simulation& s) { release(s); },
+                    {release_reads, release_writes, {}}},
+                   {W::After, {"pressure_at_half_step", "deviator_at_n", "pressure_at_n"}}});
+    return out;
+  }
+
+  std::vector<std::string> carried() const override { return {"particles.damage", "particles.solid_volume"}; }
+
+  void after_eos(Simulation& sim) const override { respond(sim); }
+
+  void write_fields(const Simulation& sim, SnapshotFields& out) const override {
+    const auto& ps = sim.particles;
+    out.reals.push_back({"damage", damage_.data(), ps.size(), 1, "1"});
+    out.reals.push_back({"solid_volume", solid_volume_.data(), ps.size(), 1, "cm^3"});
+    auto& open = out.keep.emplace_back(ps.size(), 0.0);
+    for (std::size_t p = 0; p < ps.size(); ++p)
+      if (damage_[p] != 0.0) open[p] = std::max(ps.volume[p] - solid_volume_[p], 0.0);  // derived; not read back
+    out.reals.push_back({"void_volume", open.data(), ps.size(), 1, "cm^3"});
+  }
+
+  void read_fields(Simulation&, const DumpReader& dump) const override {
+    // A restart needs the damage state; an initial state may omit it (intact).
+    for (auto [name, target] : {std::pair{"damage", &damage_}, std::pair{"solid_volume", &solid_volume_}}) {
+      if (dump.has(name)) *target = dump.reals(name, 1);
+      else if (dump.restart())
+        dump.fail(std::string("restart dump has no dataset '") + name + "' (the scene has a fracture model)");
+    }
+  }
+
+ private:
+  /// New failures on the state the EOS just gave, then the response of every failed particle.
+  void test(Simulation& sim) const {
+    auto& ps = sim.particles;
+    const bool solid = ps.has_strength;
+    double failures = 0.0;
+    for (const auto& m : sim.materials) {
+      if (!m.fracture) continue;
+      intact_.clear();
+      failed_.clear();
+      for (const auto p : m.particles)
+        if (damage_[p] == 0.0) intact_.push_back(p);
+      m.fracture->test({&intact_, ps.pressure.data(), solid ? ps.dev_xx.data() : nullptr,
+                        solid ? ps.dev_yy.data() : nullptr, solid ? ps.dev_xy.data() : nullptr, &failed_});
+      for (const auto p : failed_) {
+        damage_[p] = 1.0;
+        solid_volume_[p] = ps.volume[p];
+      }
+      failures += static_cast<double>(failed_.size());
+    }
+    sim.ledger["fracture_failures"] += failures;
+    respond(sim);
+  }
+
+  /// A failed particle's P^{n+1} >= 0 and, with strength, S^{n+1} = 0 (its elastic shear energy
+  /// stays in E; the amount is booked as a diagnostic). In particle order: deterministic sums.
+  void respond(Simulation& sim) const {
+    auto& ps = sim.particles;
+    const bool solid = ps.has_strength;
+    double released = 0.0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+      if (damage_[p] == 0.0) continue;
+      if (ps.pressure[p] < 0.0) ps.pressure[p] = 0.0;
+      if (!solid) continue;
+      const double sxx = ps.dev_xx[p], syy = ps.dev_yy[p], sxy = ps.dev_xy[p], stt = -(sxx + syy);
+      const double g = ps.shear_modulus[p];
+      if (g > 0.0) released += ps.volume[p] * (sxx * sxx + syy * syy + stt * stt + 2.0 * sxy * sxy) / (4.0 * g);
+      ps.dev_xx[p] = ps.dev_yy[p] = ps.dev_xy[p] = 0.0;
+    }
+    if (solid) sim.ledger["fracture_shear_release"] += released;
+  }
+
+  /// sigma* = P* + q floored at max(q, 0) and S* = 0 for failed particles: the stress that
+  /// node_forces and update_particles both use.
+  void release(Simulation& sim) const {
+    auto& ps = sim.particles;
+    const bool solid = ps.has_strength;
+    const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      if (damage_[p] == 0.0) continue;
+      const double floor = std::max(ps.visc_q[p], 0.0);
+      if (ps.stress_half[p] < floor) ps.stress_half[p] = floor;
+      if (solid) ps.dev_half_xx[p] = ps.dev_half_yy[p] = ps.dev_half_xy[p] = 0.0;
+    }
+  }
+
+  std::vector<double>& damage_;
+  std::vector<double>& solid_volume_;
+  mutable std::vector<std::int32_t> intact_, failed_;  ///< per-material scratch of the test
+};
+
+}  // namespace
+
+ProcessSpec fracture_process() {
+  return {"fracture",
+          "[materials.fracture]: instant fracture (M16); failed particles carry no tension and no shear (M8)",
+          {{"fracture_failures", "1", "particles that failed (damage 0 -> 1)", Budget::None, 0, true, "fracture"},
+           {"fracture_shear_release", "g cm^2/us^2",
+            "elastic shear energy V S:S / (4 G) of failed particles' deviators when zeroed; it stays in their "
+            "internal energy (part of it, not a balance term)",
+            Budget::None, 0, false, "fracture"}},
+          [](const scene::Scene& s) {
+            return std::any_of(s.fracture_blocks.begin(), s.fracture_blocks.end(),
+                               [](const auto& b) { return b.has_value(); });
+          },
+          [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<FractureProcess>(sim); }};
+}
+
+}  // namespace inchm
