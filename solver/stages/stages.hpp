@@ -17,9 +17,12 @@
 namespace inchm {
 
 class Simulation;
+class Grid;
 
 void locate_particles(Simulation& sim);  ///< shape weights and gradients at x^n
 void project_to_grid(Simulation& sim);   ///< node mass and momentum, v_i^n
+/// v_i = (m v)_i / m_i where m_i > 0, else 0 (the end of every projection).
+void node_velocities_from_momentum(Grid& g);
 /// div v^n, q and sigma* = P^n + q^n from the constrained v^n (left in the grid's half-step
 /// arrays for the deviator predictor); the first-order variant stops here.
 void pressure_at_n(Simulation& sim);

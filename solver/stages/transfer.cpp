@@ -138,6 +138,10 @@ void project_to_grid(Simulation& sim) {
                           out[2][i] += s * mw;
                         });
                       });
+  node_velocities_from_momentum(g);
+}
+
+void node_velocities_from_momentum(Grid& g) {
   const std::size_t nodes = g.node_count();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < nodes; ++i) {

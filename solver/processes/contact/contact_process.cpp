@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
+#include "stages/stages.hpp"
 #include "stages/stencil.hpp"
 
 namespace inchm {
@@ -29,11 +30,14 @@ class ContactProcess final : public Process {
 
   std::vector<PlacedStage> stages(const Simulation& sim) override {
     std::vector<PlacedStage> out{
-        {{"project_mass_gradient",
-          "each body's mass gradient sum_p m_p grad S_ip (its interface normal)",
-          &project_mass_gradient,
-          {{"shape", "particles.mass"}, {"grid.mass_gradient"}, {}}},
-         {Placement::Where::After, {"project_to_grid"}}},
+        {{"project_with_mass_gradient",
+          "node mass and momentum, v_i^n, and each body's mass gradient sum_p m_p grad S_ip (its interface "
+          "normal), per body's velocity field",
+          &project_with_mass_gradient,
+          {{"shape", "particles.mass", "particles.velocity"},
+           {"grid.mass", "grid.velocity_n", "grid.mass_gradient"},
+           {}}},
+         {Placement::Where::Replace, {"project_to_grid"}}},
         {{"resolve_contact",
           std::string(sim.settings.contact_gap_check ? "bodies whose particle domains touch at a node (gap check): "
                                                      : "bodies sharing a node: ") +
@@ -82,17 +86,25 @@ class ContactProcess final : public Process {
 
 }  // namespace
 
-void project_mass_gradient(Simulation& sim) {
+void project_with_mass_gradient(Simulation& sim) {
   const auto& ps = sim.particles;
   Grid& g = sim.grid;
-  scatter_to_nodes<2>(ps.size(), g.node_count(), {g.mass_gradient_x.data(), g.mass_gradient_y.data()},
-                      sim.scatter_buffer, [&](std::size_t p, std::array<double*, 2>& out) {
-                        const double m = ps.mass[p];
-                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double, double dx, double dy) {
-                          out[0][i] += m * dx;
-                          out[1][i] += m * dy;
-                        });
-                      });
+  // One pass for the projection and the mass gradient (a second stencil walk cost 1.6 % of a
+  // contact step, callgrind).
+  scatter_to_nodes<5>(
+      ps.size(), g.node_count(),
+      {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(), g.mass_gradient_y.data()},
+      sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
+        const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
+        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
+          out[0][i] += s * m;
+          out[1][i] += s * mu;
+          out[2][i] += s * mw;
+          out[3][i] += m * dx;
+          out[4][i] += m * dy;
+        });
+      });
+  node_velocities_from_momentum(g);
 }
 
 ProcessSpec contact_process() {

@@ -1,8 +1,8 @@
 #pragma once
 /// @file contact_process.hpp
 /// @brief Contact between bodies (M6): scene block [contact]; every body moves on its own
-/// velocity field (a layer of the node arrays, grid/grid.hpp); stages project_mass_gradient
-/// (after project_to_grid), resolve_contact (after advance_nodes) and, with heat = "internal",
+/// velocity field (a layer of the node arrays, grid/grid.hpp); stages project_with_mass_gradient
+/// (in place of project_to_grid), resolve_contact (after advance_nodes) and, with heat = "internal",
 /// contact_heating (after update_particles); ledger terms contact_work, contact_heat,
 /// contact_impulse_residual; dataset velocity_field (the body each particle moves with).
 
@@ -13,8 +13,9 @@ namespace inchm {
 ProcessSpec contact_process();
 
 /// Contact's stages (processes/contact/contact_stages.cpp).
-void project_mass_gradient(Simulation& sim);  ///< sum_p m_p grad S_ip per field: the bodies' interface normals
-void resolve_contact(Simulation& sim);        ///< approaching normal velocities equalised, friction
-void contact_heating(Simulation& sim);        ///< the contact's kinetic-energy loss into the particles' E
+/// project_to_grid plus sum_p m_p grad S_ip per field (the bodies' interface normals), in one pass.
+void project_with_mass_gradient(Simulation& sim);
+void resolve_contact(Simulation& sim);  ///< approaching normal velocities equalised, friction
+void contact_heating(Simulation& sim);  ///< the contact's kinetic-energy loss into the particles' E
 
 }  // namespace inchm
