@@ -63,7 +63,6 @@ void apply_override(toml::table& root, const std::string& text) {
   auto* tbl = node->as_table();
   if (!tbl) throw InputError(where, "the parent of '" + parts.back() + "' is not a table");
 
-  toml::node_view<toml::node> parsed_value;
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, std::string_view("--set " + text));
