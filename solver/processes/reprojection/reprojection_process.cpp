@@ -3,7 +3,6 @@
 // (processes/reprojection/reprojection_stage.cpp has the stage and the argument).
 #include "processes/reprojection/reprojection_process.hpp"
 
-#include "processes/reprojection/reprojection_process.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 

@@ -3,7 +3,6 @@
 // measurements).
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
 
-#include "processes/shock_smoothing/shock_smoothing_process.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
