@@ -32,7 +32,7 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   for (std::size_t k = 0; k < scene.material_names.size(); ++k) {
     const auto& eos_block = scene.eos_blocks[k];
     auto it = std::find_if(reg.begin(), reg.end(), [&](const auto& e) { return e.first == eos_block.text("type"); });
-    materials.push_back({scene.material_names[k], it->second.make(eos_block), {}});
+    materials.push_back({scene.material_names[k], it->second.make(eos_block), {}, nullptr});
     if (const auto& sb = scene.strength_blocks[k]) {
       const auto& sreg = strength_registry();
       auto st = std::find_if(sreg.begin(), sreg.end(), [&](const auto& e) { return e.first == sb->text("type"); });
