@@ -149,7 +149,7 @@ BoundaryKind boundary_kind(const std::string& s) {
 int whole_cells(double extent, double h, const Block& grid, const std::string& key) {
   const double n = extent / h;
   const long rounded = std::lround(n);
-  if (rounded < 1 || std::abs(n - rounded) > 1e-6 * std::max(1.0, n))
+  if (rounded < 1 || std::abs(n - static_cast<double>(rounded)) > 1e-6 * std::max(1.0, n))
     grid.fail(key, "the extent (" + std::to_string(extent) + ") must be a whole number of cells of size " +
                        std::to_string(h) + " (got " + std::to_string(n) + ")");
   return static_cast<int>(rounded);

@@ -49,8 +49,8 @@ std::vector<double> output_times(const scene::Scene& s, double start) {
     if (t > start && t <= end) times.insert(t);
   const double every = s.output.real("interval");
   if (every > 0)
-    for (long k = 1; k * every <= end * (1 + 1e-12); ++k)
-      if (k * every > start) times.insert(std::min(k * every, end));
+    for (long k = 1; static_cast<double>(k) * every <= end * (1 + 1e-12); ++k)
+      if (static_cast<double>(k) * every > start) times.insert(std::min(static_cast<double>(k) * every, end));
   return {times.begin(), times.end()};
 }
 
