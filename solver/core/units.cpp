@@ -324,7 +324,7 @@ std::size_t scan_number(std::string_view s, std::string_view whole) {
     if (j < s.size() && is_digit(s[j])) {
       while (j < s.size() && is_digit(s[j])) ++j;
       i = j;
-    } else if (j >= s.size() || !is_ascii_letter(s[j])) {
+    } else if (j >= s.size() || !is_ascii_letter(s[j])) {  // NOLINT(bugprone-branch-clone): 2 cases, 2 comments
       malformed();  // "1e", "1e+", "1e-x": a broken exponent, not a unit starting with 'e'
     } else if (j != i + 1) {
       malformed();  // "1e+m"
