@@ -10,7 +10,7 @@ namespace inchm {
 namespace {
 
 /// The core particle state, checked: positive mass, volume, density and domain; known materials.
-void restore_particles(Simulation& sim, const io::Snapshot& snap, const DumpReader& dump) {
+void restore_particles(Simulation& sim, const DumpReader& dump) {
   auto& ps = sim.particles;
   const std::size_t n = dump.reals("position", 2).size() / 2;
   ps.resize(n);
@@ -37,7 +37,6 @@ void restore_particles(Simulation& sim, const io::Snapshot& snap, const DumpRead
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       dump.fail("dump refers to material " + std::to_string(m) + " but the scene has " +
                 std::to_string(sim.materials.size()));
-  (void)snap;
 }
 
 /// A restart's step, ledger, baseline and pistons. Every term of the core and of the scene's
@@ -72,7 +71,7 @@ void restore_run_state(Simulation& sim, const io::Snapshot& snap, const DumpRead
 void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
   const io::Snapshot snap = io::read_snapshot(file);
   const DumpReader dump(snap, file, restart);
-  restore_particles(sim, snap, dump);
+  restore_particles(sim, dump);
   for (const auto& p : sim.processes) p->read_fields(sim, dump);
   sim.particles.resize(sim.particles.size());  // work arrays
   sim.time = snap.attributes.time;
