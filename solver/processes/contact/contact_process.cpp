@@ -90,18 +90,24 @@ void project_with_mass_gradient(Simulation& sim) {
   const auto& ps = sim.particles;
   Grid& g = sim.grid;
   // One pass for the projection and the mass gradient (a second stencil walk cost 1.6 % of a
-  // contact step, callgrind).
+  // contact step, callgrind). The gradient, which only gives the interface normal, weighs each
+  // particle by its cross-section mass m_p / (2 pi y_p) in axisymmetric geometry: a torus's mass
+  // grows with the radius, so sum_p m_p grad S_ip has a spurious radial part rho A that tilts
+  // the normal of a face across the axis by atan(h / y), 45 degrees one cell off the axis
+  // (measured on the EFP case: the penetrator's axis row pushed into the plate ahead of its
+  // nose). In planar geometry the weight is 1, so the same bits.
   scatter_to_nodes<5>(
       ps.size(), g.node_count(),
       {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(), g.mass_gradient_y.data()},
       sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
         const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
+        const double m_section = m / sim.geometry.volume_weight(ps.y[p]);
         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double dx, double dy) {
           out[0][i] += s * m;
           out[1][i] += s * mu;
           out[2][i] += s * mw;
-          out[3][i] += m * dx;
-          out[4][i] += m * dy;
+          out[3][i] += m_section * dx;
+          out[4][i] += m_section * dy;
         });
       });
   node_velocities_from_momentum(g);
