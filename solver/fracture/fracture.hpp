@@ -55,7 +55,19 @@
 ///     triaxiality cut-off in compression (the 1985 form; Bao-Wierzbicki's sigma* < -1/3 is not
 ///     applied); the increment uses sigma*, epsdot*, T* at the end of the step.
 ///
-/// Damage softening (`softening` key of tuler_butcher and johnson_cook): "linear" (default):
+/// - `plastic_work` (energy type: failure at a critical plastic work per unit volume; the
+///   tensile weighting is M.G. Cockcroft & D.J. Latham, "Ductility and the workability of
+///   metals", J. Inst. Metals 96 (1968) 33-39):
+///     D = sum over steps of sigma_w d(eps_p) / W_c, sigma_w = sigma_eq (weighting =
+///     "equivalent", default: the plastic work sigma_eq d(eps_p) per unit volume, von Mises flow)
+///     or max(sigma_1, 0) (weighting = "tensile": Cockcroft-Latham, the largest principal stress
+///     of -P I + S; no damage while it is compressive, so a penetrator's nose under pressure
+///     does not fail by its shear work alone). critical_work W_c [pressure = energy per volume,
+///     required, > 0]; softening (below). The increment d(eps_p) = epsdot_p dt and the stresses
+///     are this step's radial return and EOS (end of the step), as for johnson_cook. Needs a
+///     `[materials.strength]` (an InputError otherwise).
+///
+/// Damage softening (`softening` key of tuler_butcher, johnson_cook and plastic_work): "linear" (default):
 /// an intact particle with 0 < D < 1 has Y and G of its strength model scaled by (1 - D) (the
 /// strength models get D through StrengthBatch::damage; solver/strength/strength.hpp). Y and G
 /// at n+1 see D^{n+1}: where a model softens, fracture_test runs before strength_state (it
@@ -199,6 +211,42 @@ class JohnsonCookFailure final : public FractureModel {
  private:
   JohnsonCookFailureParameters p_;
 };
+
+/// Critical plastic work, resolved to internal units.
+struct PlasticWorkParameters {
+  double critical_work = 1;  ///< W_c [100 GPa = 1e11 J/m^3]
+  bool tensile = false;      ///< weight by max(sigma_1, 0) (Cockcroft-Latham) instead of sigma_eq
+  bool softening = true;
+};
+
+/// Energy-type failure: D += sigma_w d(eps_p) / W_c.
+class PlasticWork final : public FractureModel {
+ public:
+  explicit PlasticWork(const PlasticWorkParameters& p) : p_(p), inv_critical_(1.0 / p.critical_work) {}
+  static const scene::BlockSpec& spec();
+  static std::unique_ptr<FractureModel> make(const scene::Block& block, const StrengthModel* strength);
+  void advance(const FractureBatch& batch) const override;
+  std::string name() const override { return "plastic_work"; }
+  bool softens() const override { return p_.softening; }
+  /// sigma_w of the weighting at a state [100 GPa].
+  double work_stress(double pressure, double sxx, double syy, double sxy) const;
+  const PlasticWorkParameters& parameters() const { return p_; }
+
+ private:
+  PlasticWorkParameters p_;
+  double inv_critical_;  ///< 1 / W_c
+};
+
+/// Store a particle's new damage d of a batch: at d >= 1 it fails (D exactly 1, listed in
+/// batch.failed), below it keeps d.
+inline void settle_damage(const FractureBatch& batch, std::int32_t p, double d) {
+  if (d >= 1.0) {
+    batch.damage[p] = 1.0;
+    batch.failed->push_back(p);
+  } else {
+    batch.damage[p] = d;
+  }
+}
 
 /// The largest principal stress of sigma = -P I + S (tension positive), S = (xx, yy, xy) with
 /// the out-of-plane component tt = -(xx + yy).

@@ -83,13 +83,7 @@ void JohnsonCookFailure::advance(const FractureBatch& b) const {
     const double sigma_eq = equivalent_stress(b.dev_xx[p], b.dev_yy[p], b.dev_xy[p]);
     if (!(sigma_eq > 0.0)) continue;  // triaxiality undefined (melted: Y = 0)
     const double eps_f = failure_strain(-b.pressure[p] / sigma_eq, rate, b.energy[p]);
-    const double d = eps_f > 0.0 ? b.damage[p] + rate * b.dt / eps_f : 1.0;
-    if (d >= 1.0) {
-      b.damage[p] = 1.0;
-      b.failed->push_back(p);
-    } else {
-      b.damage[p] = d;
-    }
+    settle_damage(b, p, eps_f > 0.0 ? b.damage[p] + rate * b.dt / eps_f : 1.0);
   }
 }
 

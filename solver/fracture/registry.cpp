@@ -12,6 +12,7 @@ const std::vector<std::pair<std::string, FractureEntry>>& fracture_registry() {
       {"pressure_cutoff", {&PressureCutoff::spec(), &PressureCutoff::make}},
       {"tuler_butcher", {&TulerButcher::spec(), &TulerButcher::make}},
       {"johnson_cook", {&JohnsonCookFailure::spec(), &JohnsonCookFailure::make}},
+      {"plastic_work", {&PlasticWork::spec(), &PlasticWork::make}},
   };
   return registry;
 }

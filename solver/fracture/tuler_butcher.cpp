@@ -56,13 +56,7 @@ void TulerButcher::advance(const FractureBatch& b) const {
         principal ? largest_principal_stress(b.pressure[p], b.dev_xx[p], b.dev_yy[p], b.dev_xy[p]) : -b.pressure[p];
     const double rate = damage_rate(sigma1);
     if (rate == 0.0) continue;
-    const double d = b.damage[p] + rate * b.dt;
-    if (d >= 1.0) {
-      b.damage[p] = 1.0;
-      b.failed->push_back(p);
-    } else {
-      b.damage[p] = d;
-    }
+    settle_damage(b, p, b.damage[p] + rate * b.dt);
   }
 }
 

@@ -1,6 +1,7 @@
 // The damage-type fracture models (fracture/fracture.hpp) on hand-computed states: the
 // Tuler-Butcher integral under constant stress and its failure step, the Johnson-Cook failure
-// strain against its formula and the accumulated damage, pressure_cutoff's jump, and the keys.
+// strain against its formula and the accumulated damage, the plastic-work models' sums,
+// pressure_cutoff's jump, and the keys.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -322,6 +323,63 @@ TEST(JohnsonCookFailure, NeedsAStrengthModelAndTakesItsTemperature) {
                      {"materials.0.fracture.min_failure_strain=-0.1"})
                 .find("min_failure_strain"),
             std::string::npos);
+}
+
+TEST(PlasticWork, DamageIsTheWeightedPlasticWorkOverTheCriticalWork) {
+  // S = (2, -2, 0) GPa: sigma_eq = sqrt(12) GPa; in-plane principal deviator 2 GPa, S_tt = 0.
+  // d(eps_p) = 2 /us * 0.01 us = 0.02 a step; W_c = 1 GPa = 0.01.
+  PlasticWorkParameters p;
+  p.critical_work = 0.01;
+  const PlasticWork equivalent(p);
+  p.tensile = true;
+  const PlasticWork tensile(p);
+  States s({0.0, 0.05, 0.0});  // particle 1 under 5 GPa pressure; particle 2 does not flow
+  for (std::size_t k = 0; k < 3; ++k) {
+    s.sxx[k] = 0.02;
+    s.syy[k] = -0.02;
+  }
+  s.rate = {2.0, 2.0, 0.0};
+  const double dt = 0.01;
+  equivalent.advance(s.batch(dt, true));
+  const double step_eq = std::sqrt(12.0) * 0.01 * 0.02 / 0.01;
+  EXPECT_NEAR(s.damage[0], step_eq, 1e-15);
+  EXPECT_NEAR(s.damage[1], step_eq, 1e-15);  // all plastic work counts, whatever the pressure
+  EXPECT_EQ(s.damage[2], 0.0);
+  // Cockcroft-Latham: sigma_1 = -P + 2 GPa: 2 GPa at P = 0 (0.04 a step), compressive at 5 GPa.
+  s.damage = {0.0, 0.0, 0.0};
+  EXPECT_NEAR(tensile.work_stress(0.0, 0.02, -0.02, 0.0), 0.02, 1e-17);
+  EXPECT_EQ(tensile.work_stress(0.05, 0.02, -0.02, 0.0), 0.0);
+  tensile.advance(s.batch(dt, true));
+  EXPECT_NEAR(s.damage[0], 0.04, 1e-15);
+  EXPECT_EQ(s.damage[1], 0.0);
+  // 0.04 a step: D = 0.96 after 24 steps (round-off either side of 1 after 25), fails by step 26.
+  int steps = 1;
+  while (s.failed.empty() && steps < 40) tensile.advance(s.batch(dt, true)), ++steps;
+  EXPECT_GE(steps, 25);
+  EXPECT_LE(steps, 26);
+  EXPECT_EQ(s.failed, (std::vector<std::int32_t>{0}));
+  EXPECT_EQ(s.damage[0], 1.0);
+  // Without strength (no deviator, no plastic flow) nothing happens.
+  States none({-0.05});
+  equivalent.advance(none.batch(dt, false));
+  EXPECT_EQ(none.damage[0], 0.0);
+}
+
+TEST(PlasticWork, KeysAndItsNeedForStrength) {
+  const char* model = "[materials.fracture]\ntype = \"plastic_work\"\ncritical_work = \"0.6 GPa\"\n";
+  const std::string none = error_of(material_scene(model));
+  EXPECT_NE(none.find("[materials.strength]"), std::string::npos) << none;
+  const auto scene = testing::scene_from_text(material_scene(std::string(kIdealStrength) + model));
+  const auto& pw = dynamic_cast<const PlasticWork&>(*scene.material_models[0].fracture);
+  EXPECT_DOUBLE_EQ(pw.parameters().critical_work, 0.006);
+  EXPECT_FALSE(pw.parameters().tensile);
+  EXPECT_TRUE(pw.softens());
+  const std::string weighting =
+      error_of(material_scene(std::string(kIdealStrength) + model), {"materials.0.fracture.weighting=\"shear\""});
+  EXPECT_NE(weighting.find("weighting"), std::string::npos) << weighting;
+  const std::string negative =
+      error_of(material_scene(std::string(kIdealStrength) + model), {"materials.0.fracture.critical_work=\"-1 GPa\""});
+  EXPECT_NE(negative.find("critical_work"), std::string::npos) << negative;
 }
 
 }  // namespace

@@ -172,11 +172,13 @@ TEST(Fracture, SpallPressureMustBeNegativeAndTheEffectiveSceneRereads) {
 
 /// Damage models for the spall box: Tuler-Butcher at 0.5 GPa (the spall's ~2 GPa tension for
 /// ~0.3 us integrates to ~0.7 GPa^2 us > K); Johnson-Cook with eps_f = 0.5 % (the 4.3 GPa shock
-/// leaves ~1 % plastic strain). Both soften (the default).
+/// leaves ~1 % plastic strain); plastic work at 4 MPa. All soften (the default).
 const char* kTulerButcher =
     "[materials.fracture]\ntype = \"tuler_butcher\"\nthreshold_stress = \"0.5 GPa\"\nexponent = 2\n"
     "critical_integral = 0.05\n";
 const char* kJohnsonCookFailure = "[materials.fracture]\ntype = \"johnson_cook\"\nd1 = 0.003\nd2 = 0.002\nd3 = -1.5\n";
+/// Critical plastic work 4 MPa: Y = 0.7 GPa times ~0.6 % plastic strain.
+const char* kPlasticWork = "[materials.fracture]\ntype = \"plastic_work\"\ncritical_work = \"4 MPa\"\n";
 
 std::string fracture_model_name(const Simulation& sim) { return sim.materials[0].fracture->name(); }
 
@@ -187,11 +189,14 @@ TEST_P(FractureBox, SpallsAndConservesEnergyToRoundOff) {
   auto has = [&](const char* marker) {
     return std::find(overrides.begin(), overrides.end(), marker) != overrides.end();
   };
-  const bool jc = has("johnson_cook"), solid = has("solid") || jc;
-  const char* fracture = jc ? kJohnsonCookFailure : has("tuler_butcher") ? kTulerButcher : kCutoff;
+  const bool jc = has("johnson_cook"), work = has("plastic_work"), solid = has("solid") || jc || work;
+  const char* fracture = jc                     ? kJohnsonCookFailure
+                         : work                 ? kPlasticWork
+                         : has("tuler_butcher") ? kTulerButcher
+                                                : kCutoff;
   std::vector<std::string> sets;
   for (const auto& o : overrides)
-    if (o != "solid" && o != "tuler_butcher" && o != "johnson_cook") sets.push_back(o);
+    if (o != "solid" && o != "tuler_butcher" && o != "johnson_cook" && o != "plastic_work") sets.push_back(o);
   const auto scene = testing::scene_from_text(spall_box(solid ? kStrength : "", "3.0", fracture), sets);
   Simulation sim(scene);
   seed_particles(sim);
@@ -248,7 +253,7 @@ INSTANTIATE_TEST_SUITE_P(
                       std::vector<std::string>{"numerics.half_step_velocity=reprojected"},
                       std::vector<std::string>{"tuler_butcher"}, std::vector<std::string>{"tuler_butcher", "solid"},
                       std::vector<std::string>{"tuler_butcher", "solid", "numerics.time_centred_pressure=false"},
-                      std::vector<std::string>{"johnson_cook"}),
+                      std::vector<std::string>{"johnson_cook"}, std::vector<std::string>{"plastic_work"}),
     [](const auto& info) { return "v" + std::to_string(info.index); });
 
 /// A steel bar that fills a box of walls at 0.6 % below its reference density: uniform
@@ -400,7 +405,7 @@ TEST(Fracture, DamageModelsRestartBitForBit) {
   // re-evaluated from the dump's damage before the first step, so the run continues bit for bit.
   const fs::path base = fs::temp_directory_path() / ("inchm_damage_" + std::to_string(::getpid()));
   fs::remove_all(base);
-  for (const char* fracture : {kTulerButcher, kJohnsonCookFailure}) {
+  for (const char* fracture : {kTulerButcher, kJohnsonCookFailure, kPlasticWork}) {
     const auto scene = testing::scene_from_text(spall_box(kStrength, "3.0", fracture));
     RunOptions straight;
     straight.out_dir = (base / "straight").string();
