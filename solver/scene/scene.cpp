@@ -431,15 +431,18 @@ void read_body_force(Scene& s, const toml::table& root) {
   s.body_force_model = make_body_force(s);  // checked against the rest of the scene here, built once
 }
 
-/// The optional [contact]: its presence gives every body its own velocity field (2 to 64 bodies).
+/// The optional [contact]: its presence gives every body its own velocity field (2 to 64 bodies;
+/// one is enough with fields = "fragments").
 void read_contact(Scene& s, const toml::table& root) {
   const toml::node* ct = root.get("contact");
   if (!ct) return;
   if (!ct->is_table()) throw InputError(where_of(*ct, s.file), "'contact' must be a table [contact]");
   s.contact = read_block(*ct->as_table(), specs::contact(), s.file, "contact");
-  if (s.bodies.size() < 2)
+  // One body is enough when its fragments get the fields (a plate that spalls on its own).
+  if (s.bodies.size() < 2 && s.contact->text("fields") != "fragments")
     throw InputError(where_of(*ct, s.file),
-                     "[contact] needs at least two bodies (each body gets its own velocity field)");
+                     "[contact] needs at least two bodies (each body gets its own velocity field), or fields = "
+                     "\"fragments\" (each fragment gets one)");
   if (s.bodies.size() > 64)
     throw InputError(where_of(*ct, s.file),
                      "[contact] takes at most 64 bodies (each gets its own velocity field); the scene has " +

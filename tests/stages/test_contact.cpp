@@ -343,10 +343,22 @@ TEST(Contact, GapToleranceOutOfRangeIsAnInputError) {
   EXPECT_NO_THROW(testing::scene_from_text(head_on_gapped(0.0, "gap_tolerance = 0\n")));
 }
 
-TEST(Contact, NeedsTwoBodies) {
+TEST(Contact, NeedsTwoBodiesUnlessFragmentsGetTheFields) {
   std::string one = head_on(true);
   one = one.substr(0, one.rfind("[[bodies]]"));
-  EXPECT_THROW(testing::scene_from_text(one), InputError);
+  try {
+    testing::scene_from_text(one);
+    ADD_FAILURE() << "one body with [contact] loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fragments"), std::string::npos) << e.what();
+  }
+  // With fields = "fragments" one body is enough: its pieces get the fields as it breaks.
+  const auto scene = testing::scene_from_text(one, {"contact.fields=\"fragments\""});
+  Simulation sim(scene);
+  seed_particles(sim);
+  EXPECT_GE(sim.grid.fields(), 2);
+  testing::advance(sim, 5);
+  for (const auto f : sim.particles.field) EXPECT_EQ(f, 0);
 }
 
 }  // namespace

@@ -65,8 +65,9 @@ for _c in GRID_STUDY:
 for _t in SWEEP:
     _declared.setdefault(name(_t, SWEEP_CELL), (_t, SWEEP_CELL, "full"))
 for _n, (_t, _c, _tier) in _declared.items():
-    # 0.025 cm: ~4e5 particles, ~1.3e4 steps: hours on this 2-core machine (README).
-    runs.register(_n, scene(_t), sets=sets(_t, _c), tier=_tier,
+    # 0.025 cm: ~4e5 particles, ~1.4e4 steps: about 1.5 h on this 2-core machine with both
+    # threads (README); the coarser runs take one thread each, two at a time.
+    runs.register(_n, scene(_t), sets=sets(_t, _c), tier=_tier, threads=2 if _c == FULL_CELL else 1,
                   timeout=1800.0 if _tier == "quick" else 6 * 3600.0)
 
 
