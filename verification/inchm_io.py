@@ -5,20 +5,24 @@
   The binary is ``$INCHM_BIN`` if set, else ``<repo>/build/bin/inchm``;
   :class:`SolverNotFound` is raised (with the build command) if it is missing.
 - :func:`read_summary` -> dict (summary.json).
-- :func:`read_history` -> dict of numpy arrays, one per history.csv column.
+- :func:`read_history` -> dict of numpy arrays, one per history.csv column
+  (the folder or the file itself).
 - :func:`read_snapshot` / :func:`last_snapshot` -> dict of numpy arrays (the
   datasets of a fields/*.h5 file) plus ``time`` (float) and ``attrs`` (dict
   of the file attributes).
+
+The readers are thin wrappers over the results package ``python/inchm_results``
+(docs/results.md), the one reader of run folders; use it directly for units,
+derived fields and the other tables.
 
 Coordinates helpers: :func:`radius` for a particle set about a centre.
 """
 
 from __future__ import annotations
 
-import json
 import os
-import re
 import subprocess
+import sys
 from pathlib import Path
 from typing import Any, Dict, Iterable, Mapping, Sequence, Union
 
@@ -30,6 +34,10 @@ REPO_ROOT = Path(__file__).resolve().parent.parent
 VERIFICATION_DIR = Path(__file__).resolve().parent
 
 PathLike = Union[str, os.PathLike]
+
+if str(REPO_ROOT / "python") not in sys.path:
+    sys.path.insert(0, str(REPO_ROOT / "python"))
+import inchm_results  # noqa: E402  (needs the path above)
 
 
 class SolverNotFound(FileNotFoundError):
@@ -96,17 +104,15 @@ def run_inchm(scene: PathLike, out_dir: PathLike,
 
 def read_summary(out: PathLike) -> Dict[str, Any]:
     """summary.json of an output folder, as a dict."""
-    with open(Path(out) / "summary.json", encoding="utf-8") as f:
-        return json.load(f)
+    return inchm_results.Run(out).summary()
 
 
 def read_history(out: PathLike) -> Dict[str, np.ndarray]:
-    """history.csv of an output folder: column name -> numpy float array."""
-    path = Path(out) / "history.csv"
-    with open(path, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {name: data[:, k].copy() for k, name in enumerate(header)}
+    """history.csv of an output folder (or the file itself): column name -> numpy float array."""
+    path = Path(out)
+    if path.is_file():
+        return inchm_results.read_table(path)
+    return inchm_results.Run(path).history()
 
 
 def read_snapshot(path: PathLike) -> Dict[str, Any]:
@@ -117,43 +123,17 @@ def read_snapshot(path: PathLike) -> Dict[str, Any]:
     domain_half_width, material, id), plus ``time`` (float), ``attrs`` (dict
     of all file attributes, bytes decoded) and ``path``.
     """
-    import h5py  # imported here so the module loads without h5py
-
-    out: Dict[str, Any] = {}
-    with h5py.File(path, "r") as f:
-        for name, item in f.items():
-            if isinstance(item, h5py.Dataset):
-                out[name] = item[()]
-        attrs = {}
-        for key, value in f.attrs.items():
-            if isinstance(value, bytes):
-                value = value.decode()
-            elif isinstance(value, np.generic):
-                value = value.item()
-            attrs[key] = value
-    out["attrs"] = attrs
-    out["time"] = float(attrs.get("time", np.nan))
-    out["path"] = str(path)
-    return out
+    return inchm_results.Snapshot(path).as_dict()
 
 
 def snapshot_files(out: PathLike, prefix: str = "snapshot_"):
     """The fields/PREFIX*.h5 files of an output folder, in step order."""
-    files = list((Path(out) / "fields").glob(prefix + "*.h5"))
-
-    def number(p: Path) -> int:
-        m = re.search(r"(\d+)\.h5$", p.name)
-        return int(m.group(1)) if m else -1
-
-    return sorted(files, key=number)
+    return inchm_results.run.snapshot_files(out, prefix)
 
 
 def last_snapshot(out: PathLike) -> Dict[str, Any]:
     """The final state: the snapshot with the highest number."""
-    files = snapshot_files(out)
-    if not files:
-        raise FileNotFoundError(f"no fields/snapshot_*.h5 in {out}")
-    return read_snapshot(files[-1])
+    return inchm_results.Run(out).last().as_dict()
 
 
 def radius(snap: Mapping[str, Any], centre=(0.0, 0.0)) -> np.ndarray:

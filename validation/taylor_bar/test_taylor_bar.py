@@ -37,7 +37,7 @@ import numpy as np
 import pytest
 
 from verification import runs
-from verification.inchm_io import read_history, read_summary
+from verification.inchm_io import inchm_results, read_history, read_summary
 from verification.mms.mms import gci
 from verification.vv import record
 
@@ -189,7 +189,8 @@ def measure(material, v0, cell, variant=""):
     summary, hist = read_summary(run.out), read_history(run.out)
     m = summary["metrics"]["taylor"]
     e0 = abs(hist["total_energy"][0])
-    prof = np.loadtxt(run.out / "rod_profile.csv", delimiter=",", comments="#", skiprows=3)
+    table = inchm_results.Run(run.out).table("rod_profile.csv")
+    prof = np.column_stack([table["height_cm"], table["radius_cm"]])
     res = {
         "run": run, "summary": summary, "monitor": m,
         "length": m["final_length_cm"],

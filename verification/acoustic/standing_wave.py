@@ -15,6 +15,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", ".."))
+from verification.inchm_io import last_snapshot  # noqa: E402  (needs the path above)
 
 GAMMA, EPS = 1.4, 1e-6
 C = np.sqrt(GAMMA)
@@ -63,13 +64,8 @@ def run(cells, out, binary, sets=(), end_time=0.5):
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True)
-    import glob
-    last = sorted(glob.glob(os.path.join(out, "fields", "snapshot_*.h5")))[-1]
-    with h5py.File(last, "r") as f:
-        x = f["position"][:, 0]
-        u = f["velocity"][:, 0]
-        rho = f["density"][:]
-        t = float(f.attrs["time"])
+    last = last_snapshot(out)
+    x, u, rho, t = last["position"][:, 0], last["velocity"][:, 0], last["density"], last["time"]
     ue, rhoe = exact(x, t)
     return {"cells": cells, "L1_velocity": float(np.mean(np.abs(u - ue))) / (EPS * C),
             "Linf_velocity": float(np.max(np.abs(u - ue))) / (EPS * C),

@@ -7,15 +7,12 @@ not hidden: particle density converges at first order; without the predictor the
 about 1; point-value linear hats do not converge at all (spurious force of the background
 pressure once particle volumes change); the default linear viscosity lowers the order.
 """
-import glob
-import os
 
-import h5py
 import numpy as np
 import pytest
 
 from verification.acoustic import standing_wave as sw
-from verification.inchm_io import read_summary, solver_binary
+from verification.inchm_io import last_snapshot, read_summary, solver_binary
 from verification.vv import record
 
 pytestmark = pytest.mark.quick
@@ -48,9 +45,7 @@ def _record_ladder(errs, tag, label):
 
 
 def final_velocity(out):
-    last = sorted(glob.glob(os.path.join(out, "fields", "snapshot_*.h5")))[-1]
-    with h5py.File(last, "r") as f:
-        return f["velocity"][:, 0].copy()
+    return last_snapshot(out)["velocity"][:, 0].copy()
 
 
 def test_space_order_velocity_two_and_density_one(tmp_path):

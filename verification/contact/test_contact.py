@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from verification import runs
-from verification.inchm_io import read_history, read_summary
+from verification.inchm_io import inchm_results, read_history, read_summary
 from verification.vv import record
 
 CASE = record.case("contact")
@@ -67,13 +67,8 @@ for _mu in FRICTIONS:
 
 def materials(out):
     """materials.csv -> {material: {column: array}}."""
-    import csv
-    rows = list(csv.DictReader(open(Path(out) / "materials.csv", encoding="utf-8")))
-    res = {}
-    for name in sorted({r["material"] for r in rows}):
-        sel = [r for r in rows if r["material"] == name]
-        res[name] = {k: np.array([float(r[k]) for r in sel]) for k in ("time", "mass", "momentum_x", "x_min", "x_max")}
-    return res
+    table = inchm_results.Run(out).materials()
+    return {name: table.select(material=name) for name in sorted(set(table["material"]))}
 
 
 def audited(name):
