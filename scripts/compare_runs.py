@@ -281,8 +281,8 @@ def compare_json(label, a, b):
 
 
 def compare_file_sets(label, names_a, names_b):
-    """Differences between two sets of file names."""
-    return [f"{label}{n} only in {side}"
+    """Differences between two sets of file names (a file only the new run writes is ADDED)."""
+    return [f"{ADDED if side == 'new' else ''}{label}{n} only in {side}"
             for side, only in (("base", names_a - names_b), ("new", names_b - names_a))
             for n in sorted(only)]
 
@@ -326,8 +326,8 @@ def parse_args(argv):
     parser.add_argument("--plan-must-match", action="store_true",
                         help="a differing step_plan is a difference, not a note")
     parser.add_argument("--allow-added", action="store_true",
-                        help="what only the new run writes (datasets, attributes, summary keys, history "
-                             "columns) is a note, not a difference: for a deliberate extension of the output")
+                        help="what only the new run writes (files, datasets, attributes, summary keys, "
+                             "history columns) is a note, not a difference: for a deliberate extension of the output")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="--set KEY=VALUE for both binaries (a variant of every scene)")
     parser.add_argument("--extra-set", action="append", default=[], metavar="KEY=VALUE",

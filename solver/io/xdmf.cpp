@@ -1,13 +1,18 @@
 #include "io/xdmf.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstdint>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
+
+#include "io/snapshot.hpp"
 
 namespace inchm::io {
 
@@ -58,44 +63,61 @@ std::string hdf_item(const std::string& h5_file, const std::string& dataset, con
          "</DataItem>";
 }
 
-constexpr std::array<const char*, 3> kComponentSuffix{"_x", "_y", "_z"};
+/// The XDMF attribute type of a field with @p components components (checked: 1 to 3).
+const char* attribute_type(int components) {
+  switch (components) {
+    case 1:
+      return "Scalar";
+    case 2:
+      return "Vector";
+    default:
+      return "Matrix";  // 3: xx, yy, xy; not "Vector", which ParaView would make the active vectors
+  }
+}
 
-void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index, const fs::path& xdmf_file) {
+void check_fields(const XdmfEntry& entry, const fs::path& xdmf_file) {
+  for (const auto& f : entry.fields) {
+    if (f.components < 1 || f.components > 3) {
+      throw std::runtime_error("cannot write XDMF index '" + xdmf_file.string() + "': field '" + f.name + "' has " +
+                               std::to_string(f.components) + " components (expected 1 to 3)");
+    }
+  }
+}
+
+/// One Information per field (its unit, and its components if more than one), in first-seen order.
+void write_field_table(std::ostream& out, const std::vector<XdmfEntry>& entries) {
+  out << "    <Information Name=\"unit_system\" Value=\"cm-g-us: length cm, mass g, time us; pressure and "
+         "stress 100 GPa (1 Mbar); specific energy cm^2/us^2 (1e8 J/kg); energy g cm^2/us^2 (1e5 J)\"/>\n";
+  std::vector<std::string> seen;
+  for (const auto& entry : entries) {
+    for (const auto& f : entry.fields) {
+      if (f.name == "position" || std::find(seen.begin(), seen.end(), f.name) != seen.end()) continue;
+      seen.push_back(f.name);
+      out << "    <Information Name=\"unit:" << xml_escape(f.name) << "\" Value=\"" << xml_escape(f.unit) << "\"/>\n";
+      if (f.components > 1) {
+        out << "    <Information Name=\"components:" << xml_escape(f.name) << "\" Value=\""
+            << xdmf_component_names(f.components) << "\"/>\n";
+      }
+    }
+  }
+}
+
+void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index) {
   const std::string n = std::to_string(entry.particles);
   out << "      <Grid Name=\"step_" << index << "\" GridType=\"Uniform\">\n"
       << "        <Time Value=\"" << format_time(entry.time) << "\"/>\n"
-      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
+      << "          " << hdf_item(entry.vertex_file, "polyvertex", n, "Int", 4) << "\n"
+      << "        </Topology>\n"
       << "        <Geometry GeometryType=\"XY\">\n"
       << "          " << hdf_item(entry.h5_file, "position", n + " 2", "Float", 8) << "\n"
       << "        </Geometry>\n";
-  for (const auto& [name, components] : entry.fields) {
-    if (components < 1 || components > static_cast<int>(kComponentSuffix.size())) {
-      throw std::runtime_error("cannot write XDMF index '" + xdmf_file.string() + "': field '" + name + "' has " +
-                               std::to_string(components) + " components (expected 1 to 3)");
-    }
-    if (name == "position") continue;  // already the geometry
-    if (components == 1) {
-      out << "        <Attribute Name=\"" << xml_escape(name) << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << "          " << hdf_item(entry.h5_file, name, n, "Float", 8) << "\n"
-          << "        </Attribute>\n";
-      continue;
-    }
-    const std::string full = n + " " + std::to_string(components);
-    for (int c = 0; c < components; ++c) {
-      // HyperSlab rows: start, stride, count, each over (particle, component).
-      out << "        <Attribute Name=\"" << xml_escape(name + kComponentSuffix[c])
-          << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " 1\" Type=\"HyperSlab\">\n"
-          << "            <DataItem Dimensions=\"3 2\" NumberType=\"UInt\" Format=\"XML\">0 " << c << " 1 1 " << n
-          << " 1</DataItem>\n"
-          << "            " << hdf_item(entry.h5_file, name, full, "Float", 8) << "\n"
-          << "          </DataItem>\n"
-          << "        </Attribute>\n";
-    }
-  }
-  for (const auto& name : entry.int_fields) {
-    out << "        <Attribute Name=\"" << xml_escape(name) << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-        << "          " << hdf_item(entry.h5_file, name, n, "Int", 4) << "\n"
+  for (const auto& f : entry.fields) {
+    if (f.name == "position") continue;  // already the geometry
+    const std::string dims = f.components == 1 ? n : n + " " + std::to_string(f.components);
+    out << "        <Attribute Name=\"" << xml_escape(f.name) << "\" AttributeType=\"" << attribute_type(f.components)
+        << "\" Center=\"Node\">\n"
+        << "          " << hdf_item(entry.h5_file, f.name, dims, f.integer ? "Int" : "Float", f.integer ? 4 : 8) << "\n"
         << "        </Attribute>\n";
   }
   out << "      </Grid>\n";
@@ -103,15 +125,30 @@ void write_grid(std::ostream& out, const XdmfEntry& entry, std::size_t index, co
 
 }  // namespace
 
+std::string xdmf_component_names(int components) {
+  switch (components) {
+    case 1:
+      return "";
+    case 2:
+      return "x y";
+    case 3:
+      return "xx yy xy";
+    default:
+      throw std::invalid_argument("a field has 1 to 3 components, not " + std::to_string(components));
+  }
+}
+
 void write_xdmf(const fs::path& xdmf_file, const std::vector<XdmfEntry>& entries) {
   // Build the whole document first: a bad entry then leaves no file behind at all.
   std::ostringstream doc;
   doc << "<?xml version=\"1.0\" ?>\n"
       << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
       << "<Xdmf Version=\"3.0\">\n"
-      << "  <Domain>\n"
-      << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::size_t i = 0; i < entries.size(); ++i) write_grid(doc, entries[i], i, xdmf_file);
+      << "  <Domain>\n";
+  for (const auto& entry : entries) check_fields(entry, xdmf_file);
+  write_field_table(doc, entries);
+  doc << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t i = 0; i < entries.size(); ++i) write_grid(doc, entries[i], i);
   doc << "    </Grid>\n"
       << "  </Domain>\n"
       << "</Xdmf>\n";
@@ -134,6 +171,12 @@ void write_xdmf(const fs::path& xdmf_file, const std::vector<XdmfEntry>& entries
   std::error_code ec;
   fs::rename(tmp, xdmf_file, ec);
   if (ec) fail("cannot rename '" + tmp.string() + "' into place: " + ec.message());
+}
+
+void write_vertex_file(const fs::path& file, std::size_t particles) {
+  std::vector<std::int32_t> vertices(particles);
+  std::iota(vertices.begin(), vertices.end(), 0);
+  write_snapshot(file, {}, {}, {{"polyvertex", vertices.data(), particles}});
 }
 
 }  // namespace inchm::io

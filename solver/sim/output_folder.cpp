@@ -96,14 +96,17 @@ void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
   for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
   const std::string file = stem + ".h5";
   io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base), fields.reals, fields.ints);
-  io::XdmfEntry entry{"fields/" + file, sim_.time, sim_.particles.size(), {}, {}};
+  if (stem.rfind("failure", 0) == 0) return;  // a failure dump is not part of the series
+  // The Polyvertex connectivity (0..N-1), one small file per particle count the run has had.
+  const std::size_t n = sim_.particles.size();
+  const std::string vertices = "fields/polyvertex_" + std::to_string(n) + ".h5";
+  if (!fs::exists(dir_ / vertices)) io::write_vertex_file(dir_ / vertices, n);
+  io::XdmfEntry entry{"fields/" + file, vertices, sim_.time, n, {}};
   for (const auto& f : fields.reals)
-    if (f.name != "position") entry.fields.emplace_back(f.name, f.components);
-  for (const auto& f : fields.ints) entry.int_fields.push_back(f.name);
-  if (stem.rfind("failure", 0) != 0) {
-    xdmf_.push_back(entry);
-    io::write_xdmf(dir_ / "fields.xdmf", xdmf_);
-  }
+    if (f.name != "position") entry.fields.push_back({f.name, f.components, f.unit, false});
+  for (const auto& f : fields.ints) entry.fields.push_back({f.name, 1, "1", true});
+  xdmf_.push_back(entry);
+  io::write_xdmf(dir_ / "fields.xdmf", xdmf_);
 }
 
 }  // namespace inchm

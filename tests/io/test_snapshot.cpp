@@ -314,10 +314,14 @@ TEST_F(XdmfIndex, WritesWellFormedTemporalCollection) {
   entries.reserve(3);
   for (int i = 0; i < 3; ++i) {
     entries.push_back({"snap_" + std::to_string(i) + ".h5",
+                       "vertices_5.h5",
                        0.5 * i,
                        5,
-                       {{"position", 2}, {"density", 1}, {"velocity", 2}},
-                       {"material"}});
+                       {{"position", 2, "cm", false},
+                        {"density", 1, "g/cm^3", false},
+                        {"velocity", 2, "cm/us", false},
+                        {"stress_deviator", 3, "100 GPa", false},
+                        {"material", 1, "1", true}}});
   }
   const fs::path file = dir_ / "run.xmf";
   write_xdmf(file, entries);
@@ -330,35 +334,63 @@ TEST_F(XdmfIndex, WritesWellFormedTemporalCollection) {
   EXPECT_EQ(count_of(xml, "<Grid Name=\"step_"), 3u);
   EXPECT_EQ(count_of(xml, "<Time Value="), 3u);
   EXPECT_NE(xml.find("<Time Value=\"0.5\"/>"), std::string::npos);
-  EXPECT_EQ(count_of(xml, "TopologyType=\"Polyvertex\""), 3u);
+  // One vertex per particle, with its connectivity (ParaView shows no cells without it).
+  EXPECT_EQ(count_of(xml, "TopologyType=\"Polyvertex\" NumberOfElements=\"5\" NodesPerElement=\"1\""), 3u);
+  EXPECT_EQ(count_of(xml,
+                     "<DataItem Dimensions=\"5\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">"
+                     "vertices_5.h5:/polyvertex<"),
+            3u);
   EXPECT_EQ(count_of(xml, "GeometryType=\"XY\""), 3u);
   for (int i = 0; i < 3; ++i) {
     const std::string h5 = "snap_" + std::to_string(i) + ".h5";
     EXPECT_EQ(count_of(xml, h5 + ":/position<"), 1u) << h5;
     EXPECT_EQ(count_of(xml, h5 + ":/density<"), 1u) << h5;
-    EXPECT_EQ(count_of(xml, h5 + ":/velocity<"), 2u) << h5;  // one per component
+    EXPECT_EQ(count_of(xml, h5 + ":/velocity<"), 1u) << h5;  // whole, no hyperslabs
     EXPECT_EQ(count_of(xml, h5 + ":/material<"), 1u) << h5;
   }
-  EXPECT_EQ(count_of(xml, "Name=\"velocity_x\""), 3u);
-  EXPECT_EQ(count_of(xml, "Name=\"velocity_y\""), 3u);
-  EXPECT_EQ(count_of(xml, "Name=\"position"), 0u);          // geometry, not an attribute
-  EXPECT_NE(xml.find(">0 1 1 1 5 1<"), std::string::npos);  // hyperslab of component y
-  EXPECT_NE(xml.find("NumberType=\"Int\" Precision=\"4\""), std::string::npos);
+  EXPECT_EQ(count_of(xml, "HyperSlab"), 0u);
+  EXPECT_EQ(count_of(xml, "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"), 3u);
+  EXPECT_EQ(
+      count_of(xml, "Dimensions=\"5 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">snap_1.h5:/velocity<"), 1u);
+  EXPECT_EQ(count_of(xml, "<Attribute Name=\"stress_deviator\" AttributeType=\"Matrix\" Center=\"Node\">"), 3u);
+  EXPECT_EQ(count_of(xml, "Dimensions=\"5 3\""), 3u);
+  EXPECT_EQ(count_of(xml, "<Attribute Name=\"density\" AttributeType=\"Scalar\""), 3u);
+  EXPECT_EQ(count_of(xml, "Name=\"position"), 0u);  // geometry, not an attribute
+  EXPECT_NE(xml.find("NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">snap_2.h5:/material<"), std::string::npos);
+  // Units and component names once, in the domain's field table.
+  EXPECT_EQ(count_of(xml, "<Information Name=\"unit:density\" Value=\"g/cm^3\"/>"), 1u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"unit:velocity\" Value=\"cm/us\"/>"), 1u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"unit:material\" Value=\"1\"/>"), 1u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"components:velocity\" Value=\"x y\"/>"), 1u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"components:stress_deviator\" Value=\"xx yy xy\"/>"), 1u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"components:density\""), 0u);
+  EXPECT_EQ(count_of(xml, "<Information Name=\"unit:position\""), 0u);
+  EXPECT_LT(xml.find("<Information Name=\"unit:density\""), xml.find("<Grid Name=\"particles\""));
 }
 
 TEST_F(XdmfIndex, EscapesNamesAndReplacesWhole) {
   const fs::path file = dir_ / "run.xmf";
-  write_xdmf(file, {{"a.h5", 0, 1, {{"position", 2}}, {}}, {"b.h5", 1, 1, {{"position", 2}}, {}}});
-  write_xdmf(file, {{"a&b.h5", 0, 2, {{"x<y", 1}}, {}}});
+  write_xdmf(file, {{"a.h5", "v.h5", 0, 1, {{"position", 2, "cm", false}}},
+                    {"b.h5", "v.h5", 1, 1, {{"position", 2, "cm", false}}}});
+  write_xdmf(file, {{"a&b.h5", "v.h5", 0, 2, {{"x<y", 1, "g/cm^3", false}}}});
   const std::string xml = slurp(file);
   EXPECT_EQ(xml_problem(xml), "");
   EXPECT_EQ(count_of(xml, "<Grid Name=\"step_"), 1u);
   EXPECT_NE(xml.find("a&amp;b.h5:/x&lt;y"), std::string::npos);
+  EXPECT_NE(xml.find("Name=\"unit:x&lt;y\""), std::string::npos);
   EXPECT_EQ(listing(), std::vector<std::string>{"run.xmf"});
 }
 
 TEST_F(XdmfIndex, RejectsBadComponentCountsWithoutWriting) {
   const fs::path file = dir_ / "run.xmf";
-  EXPECT_THROW(write_xdmf(file, {{"a.h5", 0, 1, {{"stress", 4}}, {}}}), std::runtime_error);
+  EXPECT_THROW(write_xdmf(file, {{"a.h5", "v.h5", 0, 1, {{"stress", 4, "1", false}}}}), std::runtime_error);
+  EXPECT_THROW(write_xdmf(file, {{"a.h5", "v.h5", 0, 1, {{"stress", 0, "1", false}}}}), std::runtime_error);
   EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(XdmfIndex, VertexFileHoldsTheParticleIndices) {
+  const fs::path file = dir_ / "polyvertex_4.h5";
+  write_vertex_file(file, 4);
+  EXPECT_EQ(listing(), std::vector<std::string>{"polyvertex_4.h5"});
+  EXPECT_EQ(read_snapshot(file).int_fields.at("polyvertex"), (std::vector<std::int32_t>{0, 1, 2, 3}));
 }
