@@ -2,16 +2,14 @@
 
     scripts/python scripts/plot_profile.py OUT_DIR --exact sod|sod_y|noh_planar|noh_cylindrical|noh_spherical|sedov_cylindrical --png FILE
 
-Reads the last fields/snapshot_*.h5 of OUT_DIR. Planar 1D cases are plotted against x (or y for
+Reads the last fields/snapshot_*.h5 of OUT_DIR (through python/inchm_results). Planar 1D cases are plotted against x (or y for
 sod_y); radial cases against the distance from the origin. The exact solution comes from
 verification/exact (never from the solver).
 """
 import argparse
-import glob
 import os
 import sys
 
-import h5py
 import numpy as np
 import matplotlib
 
@@ -22,15 +20,15 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from verification.exact.riemann import RiemannProblem  # noqa: E402
 from verification.exact.noh import Noh  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from inchm_results import Run  # noqa: E402
+
 
 def last_snapshot(out):
-    files = sorted(glob.glob(os.path.join(out, "fields", "snapshot_*.h5")))
-    if not files:
-        sys.exit(f"plot_profile: no snapshots in {out}/fields")
-    with h5py.File(files[-1], "r") as f:
-        data = {k: f[k][...] for k in f.keys()}
-        data["time"] = float(f.attrs["time"])
-    return data
+    try:
+        return Run(out).last().as_dict()
+    except FileNotFoundError as e:
+        sys.exit(f"plot_profile: {e}")
 
 
 def main():
