@@ -68,3 +68,16 @@ def test_bad_requests_say_why(out, tmp_path):
     assert proc.returncode != 0 and "no run folder" in proc.stderr
     proc = plot(out, "--list")
     assert proc.returncode == 0 and "3 snapshots" in proc.stdout and "pressure" in proc.stdout
+
+
+def test_profile_and_zoom(out, tmp_path):
+    import matplotlib.image
+
+    png = tmp_path / "profile.png"
+    proc = plot(out, "--field", "density", "--profile", "x", "--png", png)
+    assert proc.returncode == 0, proc.stderr
+    assert matplotlib.image.imread(str(png)).shape[1] == 750  # 7.5 in at 100 dpi
+    proc = plot(out, "--field", "pressure", "--xlim", "-0.1", "0.1", "--png", tmp_path / "zoom.png")
+    assert proc.returncode == 0, proc.stderr
+    proc = plot(out, "--field", "density", "--profile", "x", "--movie", tmp_path / "p.gif")
+    assert proc.returncode == 0 and "3 frames" in proc.stdout, proc.stderr
