@@ -50,3 +50,10 @@ def test_example_has_readme_and_small_picture(folder):
     for png in pictures:
         assert f"]({png.name})" in readme, f"{png.name} is not shown in the README"
         assert png.stat().st_size < 150_000, f"{png} is {png.stat().st_size} bytes (keep pictures < 150 kB)"
+
+
+def test_walkthrough_shows_the_first_scene_as_it_is():
+    """docs/first_scene.md quotes examples/first_scene/first_scene.toml whole: they must not drift."""
+    doc = (REPO_ROOT / "docs" / "first_scene.md").read_text(encoding="utf-8")
+    quoted = doc.split("```toml\n", 1)[1].split("```", 1)[0]
+    assert quoted == (EXAMPLES / "first_scene" / "first_scene.toml").read_text(encoding="utf-8")
