@@ -80,6 +80,16 @@ class Snapshot:
                 self._data[name] = f[name][()]
         return self._data[name]
 
+    def read_all(self) -> None:
+        """Read every dataset now, in one opening of the file."""
+        missing = [n for n in self.names if n not in self._data]
+        if missing:
+            import h5py
+
+            with h5py.File(self.path, "r") as f:
+                for name in missing:
+                    self._data[name] = f[name][()]
+
     def unit(self, name: str) -> str:
         """The unit of a stored or derived field ("1": dimensionless)."""
         return self._units[name] if name in self._units else self.field(name).unit
@@ -110,7 +120,8 @@ class Snapshot:
 
     def as_dict(self) -> Dict[str, Any]:
         """Every dataset plus ``time``, ``attrs`` and ``path`` (the V&V helpers' shape)."""
-        out: Dict[str, Any] = {name: self.read(name) for name in self.names}
+        self.read_all()
+        out: Dict[str, Any] = {name: self._data[name] for name in self.names}
         out["attrs"] = dict(self.attrs)
         out["time"] = self.time
         out["path"] = str(self.path)

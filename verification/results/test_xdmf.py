@@ -10,14 +10,13 @@ import subprocess
 import textwrap
 import xml.etree.ElementTree as ET
 
+import meshio  # python3-meshio (scripts/setup): a missing reader is an error, not a skip
 import numpy as np
 import pytest
 
 from verification.inchm_io import VERIFICATION_DIR, inchm_results, run_inchm
 
 pytestmark = pytest.mark.quick
-
-meshio = pytest.importorskip("meshio")
 
 SCENE = VERIFICATION_DIR / "solids" / "plate_impact.toml"
 SETS = ["grid.cell=0.02", "grid.y_max=0.04", "bodies.0.shape.y_max=0.04", "bodies.1.shape.y_max=0.04",
@@ -104,7 +103,7 @@ def test_paraview_default_reader_renders_the_particles(run, tmp_path):
     script = tmp_path / "render.py"
     script.write_text(textwrap.dedent(f"""
         from paraview.simple import *
-        reader = OpenDataFile({str(run.xdmf)!r})
+        reader = Xdmf3ReaderS(FileName=[{str(run.xdmf)!r}])  # the reader the issue found failing
         print("reader", reader.GetXMLName())
         reader.UpdatePipeline({run.last().time!r})
         info = reader.GetDataInformation()
@@ -116,7 +115,7 @@ def test_paraview_default_reader_renders_the_particles(run, tmp_path):
         view.ViewSize = [400, 200]
         view.Background = [1, 1, 1]
         display = Show(reader, view)
-        ColorBy(display, ("POINTS", "velocity", "X"))
+        ColorBy(display, ("POINTS", "pressure"))
         display.RescaleTransferFunctionToDataRange(True)
         ResetCamera(view)
         Render(view)
@@ -126,7 +125,7 @@ def test_paraview_default_reader_renders_the_particles(run, tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     out = proc.stdout
     n = run.last().particles
-    assert "reader Xdmf3ReaderS" in out or "reader Xdmf3ReaderT" in out, out
+    assert "reader Xdmf3ReaderS" in out, out
     assert f"points {n} cells {n}" in out, out
     for name, comps in (("velocity", 2), ("domain_half_width", 2), ("stress_deviator", 3), ("pressure", 1)):
         assert f"array {name} {comps}" in out, out
