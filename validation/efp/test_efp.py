@@ -158,7 +158,8 @@ def test_efp_quick(thickness, tmp_path):
     r = measure(thickness, QUICK_CELL)
     m = r["m"]
     tag = f"{thickness:.1f}_h{QUICK_CELL:g}"
-    CASE.metric(f"perforated_{tag}", float(m["perforated"]), atol=0.0, doc="1 perforated, 0 not (coarse grid)")
+    CASE.metric(f"perforated_{tag}", float(m["perforated"]), atol=0.0, doc="1 perforated, 0 not (coarse grid)",
+                headline=True)
     CASE.metric(f"hole_diameter_{tag}", m["hole_diameter_cm"], "cm", rtol=1e-6)
     CASE.metric(f"entrance_diameter_{tag}", m["entrance_diameter_cm"], "cm", rtol=1e-6)
     CASE.metric(f"penetration_depth_{tag}", m["penetration_depth_cm"], "cm", rtol=1e-6)
@@ -180,7 +181,8 @@ def test_efp_quick(thickness, tmp_path):
 def paper_gates(r):
     p, m, tag = PAPER[r["thickness"]], r["m"], f"{r['thickness']:.1f} cm"
     ok = [CASE.gate(f"efp {tag}: perforated as in the paper ({'yes' if p['perforated'] else 'no'})",
-                    float(m["perforated"] == p["perforated"]), "==", 1.0, "1 when our outcome is the paper's")]
+                    float(m["perforated"] == p["perforated"]), ">=", 1.0, "1 when our outcome is the paper's",
+                    headline=True)]
     if p["perforated"]:
         ok.append(CASE.gate(f"efp {tag}: two spall plates leave the rear", float(len(r["plates"])), ">=", 2.0))
         for k, v in enumerate(p["plates"]):

@@ -247,7 +247,7 @@ def check_row(material, v0, cell, bound, why):
         CASE.gate(f"{t}: ledger energy balance / E0", r["imbalance"], "<=", LEDGER_BOUND,
                   "E(t) - E(0) - boundary work + outflow - floors, worst history row (open problem)"),
         CASE.gate(f"{t}: mass drift", r["mass_drift"], "<=", 0.0, "mass exact (no particle leaves)"),
-        CASE.gate(f"{t}: |L / L_exp - 1|", abs(err), "<=", bound, why),
+        CASE.gate(f"{t}: |L / L_exp - 1|", abs(err), "<=", bound, why, headline=True),
     ]
     if m.get("average_over") == "ringing_period":
         ok.append(CASE.gate(f"{t}: averaging window spans one ringing period",

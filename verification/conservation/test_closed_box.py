@@ -69,7 +69,7 @@ def test_energy_balance(name):
                 doc="FLIP transfer mismatch returned to internal energy")
     per_1000 = drift * 1000.0 / summary["steps"]
     assert CASE.gate(f"{name}: worst |energy imbalance| / E0 per 1000 steps", per_1000, "<=",
-                     ENERGY_GATE, "closed problem: total energy to 1e-12 per 1000 steps")
+                     ENERGY_GATE, "closed problem: total energy to 1e-12 per 1000 steps", headline=True)
     assert abs(summary["energy_error_rel"]) <= ENERGY_GATE
 
 

@@ -107,7 +107,8 @@ def gates(rows, time_limits, velocity_limits):
         ok.append(CASE.gate(f"failed particles carry no tension ({tag})", r["failed_min_pressure"], ">=", 0.0))
         ok.append(CASE.gate(f"|spall depth - delta| / cell ({tag})", abs(r["depth_error_cells"]), "<=", 2.0,
                             "within 2 cells of delta from the rear free surface"))
-        ok.append(CASE.gate(f"|spall time / ((H + delta)/c0) - 1| ({tag})", abs(r["time_error"]), "<=", tl))
+        ok.append(CASE.gate(f"|spall time / ((H + delta)/c0) - 1| ({tag})", abs(r["time_error"]), "<=", tl,
+                            headline=r is rows[-1]))
         ok.append(CASE.gate(f"|layer velocity / v - 1| ({tag})", abs(r["velocity_error"]), "<=", vl))
     return ok
 

@@ -137,7 +137,8 @@ def test_shock_position(geometry):
     print(f"noh {geometry}: shock at {m['shock_radius']:.4f} (exact 0.2), {err:+.2f} cells")
     assert CASE.gate(f"{geometry} shock position error (cells)", abs(err), "<=",
                      SHOCK_CELLS[geometry], "planar: inside the ~2-cell aim; cylindrical/"
-                     "spherical: regression bound ~1.3x measured (pre-shock viscous heating)")
+                     "spherical: regression bound ~1.3x measured (pre-shock viscous heating)",
+                     headline=geometry == "planar")
 
 
 @pytest.mark.parametrize("geometry", GEOMETRIES)

@@ -87,7 +87,8 @@ def test_l1_error(name, axis, field):
     CASE.metric(f"{name}_l1_{field}", err, doc=f"L1 {field} error at 128 cells",
                 rtol=1e-6)
     assert CASE.gate(f"{name} L1({field}) at 128 cells", err, "<=", L1_GATES[field],
-                     "regression bound ~1.3x the value measured at 2dc67e7")
+                     "regression bound ~1.3x the value measured at 2dc67e7",
+                     headline=name == "sod_x" and field == "density")
 
 
 def _ladder(tier):

@@ -52,6 +52,7 @@ class Metric:
     atol: Optional[float] = None
     tier: str = "quick"
     test: str = ""
+    headline: bool = False
 
 
 @dataclass
@@ -64,6 +65,7 @@ class Gate:
     doc: str = ""
     tier: str = "quick"
     test: str = ""
+    headline: bool = False
 
 
 @dataclass
@@ -119,16 +121,21 @@ class CaseRecord:
 
     # -- recording -------------------------------------------------------------------------
     def metric(self, name: str, value: float, unit: str = "", doc: str = "",
-               rtol: Optional[float] = None, atol: Optional[float] = None) -> float:
-        """A measured number; with rtol/atol it is also a regression baseline."""
+               rtol: Optional[float] = None, atol: Optional[float] = None,
+               headline: bool = False) -> float:
+        """A measured number; with rtol/atol it is also a regression baseline. ``headline``:
+        the report's summary shows it in the case's row."""
         value = float(value)
         tier, test = _current()
         with self._lock:
-            self._metrics[name] = Metric(name, value, unit, doc, rtol, atol, tier, test)
+            self._metrics[name] = Metric(name, value, unit, doc, rtol, atol, tier, test, headline)
         return value
 
-    def gate(self, name: str, value: float, op: str, limit: float, doc: str = "") -> bool:
+    def gate(self, name: str, value: float, op: str, limit: float, doc: str = "",
+             headline: bool = False) -> bool:
         """Record measured ``value`` against the gate ``value op limit``; True if it holds.
+        ``headline``: the report's summary shows it in the case's row (else the case's first
+        gate stands there).
 
         The caller asserts the result, so the failure is reported where it happens."""
         if op not in _OPS:
@@ -137,7 +144,7 @@ class CaseRecord:
         passed = bool(math.isfinite(value) and _OPS[op](value, limit))
         tier, test = _current()
         with self._lock:
-            self._gates[name] = Gate(name, value, op, limit, passed, doc, tier, test)
+            self._gates[name] = Gate(name, value, op, limit, passed, doc, tier, test, headline)
         return passed
 
     def series(self, name: str, x: Sequence[float], y: Sequence[float], xlabel: str,

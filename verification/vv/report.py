@@ -79,7 +79,7 @@ def _plot_series(series: List[Dict[str, Any]], title: str, path: Path, logy=True
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    fig, ax = plt.subplots(figsize=(7.0, 4.8))
     for s in series:
         x, y = np.asarray(s["x"], float), np.asarray(s["y"], float)
         label = s.get("label") or s["name"]
@@ -99,9 +99,9 @@ def _plot_series(series: List[Dict[str, Any]], title: str, path: Path, logy=True
     ax.set_ylabel(series[0]["ylabel"] if len({s["ylabel"] for s in series}) == 1 else "error")
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8.5)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
@@ -160,43 +160,6 @@ def _figures(case: str, data: Dict[str, Any], results: Path, figdir: Path) -> Li
     return figs
 
 
-def _headline_work_precision(cases, figdir: Path):
-    """All work-precision series of all cases on one page of small axes."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    groups = [(c, [s for s in d["series"].values() if s["kind"] == "work_precision"])
-              for c, d in cases.items()]
-    groups = [(c, g) for c, g in groups if g]
-    if not groups:
-        return None
-    ncol = 3
-    nrow = (len(groups) + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
-    for ax, (case, group) in zip(axes.flat, groups):
-        for s in group[:8]:
-            label = (s.get("label") or s["name"])
-            if s.get("slope") is not None:
-                label += f" ({s['slope']:.2f})"
-            line, = ax.loglog(s["x"], s["y"], "o-", ms=3, label=label)
-            if s.get("peer"):
-                ax.loglog(s["peer"]["x"], s["peer"]["y"], "--", color=line.get_color(), lw=1,
-                          label=s["peer"]["label"])
-        ax.set_title(case, fontsize=9)
-        ax.set_xlabel("wall seconds", fontsize=8)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=6)
-    for ax in list(axes.flat)[len(groups):]:
-        ax.axis("off")
-    fig.suptitle("Error against run time, every verification case (slopes in brackets)",
-                 fontsize=11)
-    fig.tight_layout()
-    fig.savefig(figdir / "work_precision_all.png", dpi=85)
-    plt.close(fig)
-    return "figures/work_precision_all.png"
-
-
 # -- documents -----------------------------------------------------------------------------
 class _Doc:
     """Writes the same content as HTML and Markdown."""
@@ -208,7 +171,22 @@ class _Doc:
     def h(self, level: int, text: str, anchor: str = ""):
         a = f' id="{anchor}"' if anchor else ""
         self.html.append(f"<h{level}{a}>{html.escape(text)}</h{level}>")
-        self.md.append(f"\n{'#' * level} {text}\n")
+        self.md.append((f'\n<a id="{anchor}"></a>\n' if anchor else "") + f"\n{'#' * level} {text}\n")
+
+    def fold(self, summary: str):
+        """Open a folded block (HTML details; GitHub renders the same in Markdown)."""
+        self.html.append(f"<details><summary>{html.escape(summary)}</summary>")
+        self.md.append(f"<details><summary>{html.escape(summary)}</summary>\n")
+
+    def unfold(self):
+        self.html.append("</details>")
+        self.md.append("</details>\n")
+
+    def contents(self, entries: List[List[str]]):
+        """A list of links to anchors in the page: [[text, anchor], ...]."""
+        self.html.append("<ul>" + "".join(f'<li><a href="#{html.escape(a)}">{html.escape(t)}</a></li>'
+                                         for t, a in entries) + "</ul>")
+        self.md.append("\n".join(f"- [{t}](#{a})" for t, a in entries) + "\n")
 
     def p(self, text: str):
         self.html.append(f"<p>{html.escape(text)}</p>")
@@ -218,11 +196,16 @@ class _Doc:
         self.html.append(f'<p><a href="{html.escape(href)}">{html.escape(text)}</a></p>')
         self.md.append(f"[{text}]({href})\n")
 
-    def table(self, header: List[str], rows: List[List[Any]], status_col: int = -1):
+    def table(self, header: List[str], rows: List[List[Any]], status_col: int = -1,
+              link_col: int = -1):
+        """A table; cells of ``link_col`` are (text, anchor) pairs linking into the page."""
         out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>"]
         for row in rows:
             cells = []
             for k, v in enumerate(row):
+                if k == link_col:
+                    cells.append(f'<td><a href="#{html.escape(v[1])}">{html.escape(v[0])}</a></td>')
+                    continue
                 text = html.escape(_fmt(v))
                 cls = ""
                 if k == status_col:
@@ -235,22 +218,144 @@ class _Doc:
         self.html.append("\n".join(out))
         md = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         for row in rows:
-            md.append("| " + " | ".join(_fmt(v).replace("|", "\\|") for v in row) + " |")
+            md.append("| " + " | ".join(f"[{v[0]}](#{v[1]})" if k == link_col else
+                                        _fmt(v).replace("|", "\\|") for k, v in enumerate(row)) + " |")
         self.md.append("\n".join(md) + "\n")
 
-    def image(self, file: str, caption: str):
-        self.html.append(f'<figure><img src="{html.escape(file)}" alt="{html.escape(caption)}">'
-                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
-        self.md.append(f"![{caption}]({file})\n")
+    def image(self, file: str, caption: str, anchor: str = ""):
+        """A figure that opens at full size when clicked."""
+        a = f' id="{anchor}"' if anchor else ""
+        f = html.escape(file)
+        self.html.append(f'<figure{a}><a href="{f}"><img src="{f}" alt="{html.escape(caption)}"></a>'
+                         f"<figcaption>{html.escape(caption)} (click: full size)</figcaption></figure>")
+        self.md.append((f'<a id="{anchor}"></a>\n' if anchor else "") + f"[![{caption}]({file})]({file})\n")
 
 
 _CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:0.6em 0;font-size:0.85em}
 td,th{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}
 th{background:#eee} td.ok{background:#d9f2d9} td.bad{background:#f6c6c6;font-weight:bold}
-td.warn{background:#fbeec1} figure{display:inline-block;margin:0.4em;max-width:48%}
+td.warn{background:#fbeec1} figure{display:inline-block;margin:0.4em;max-width:48%;vertical-align:top}
+details{margin:0.4em 0} summary{cursor:pointer;color:#245}
 figure img{max-width:100%} figcaption{font-size:0.8em;color:#555}
 h2{border-bottom:2px solid #ccc;margin-top:2em}"""
+
+
+def _case_readme(case: str):
+    """(kind, README path relative to the repository) of a case, or (kind, None)."""
+    for root in ("validation", "verification"):
+        if (REPO_ROOT / root / case / "README.md").is_file():
+            return root, Path(root) / case / "README.md"
+    return "verification", None
+
+
+def _what_it_checks(readme) -> str:
+    """The case README's title, the one line that says what the case is."""
+    if readme is None:
+        return ""
+    for line in (REPO_ROOT / readme).read_text(encoding="utf-8").splitlines():
+        if line.startswith("# "):
+            return line[2:].strip()
+    return ""
+
+
+def _headline(data: Dict[str, Any]) -> str:
+    """The case's headline: its gates and metrics marked headline, else its first gate."""
+    marked = [g for g in data["gates"].values() if g.get("headline")]
+    marked_metrics = [m for m in data["metrics"].values() if m.get("headline")]
+    if not marked and not marked_metrics and data["gates"]:
+        marked = [next(iter(data["gates"].values()))]
+    parts = [f"{g['name']}: {_fmt(g['value'])} {g['op']} {_fmt(g['limit'])}" for g in marked]
+    parts += [f"{m['name']} = {_fmt(m['value'])} {m['unit']}".rstrip() for m in marked_metrics]
+    return "; ".join(parts)
+
+
+def _case_verdict(session, case: str, data: Dict[str, Any]) -> str:
+    outcomes = [v["outcome"] for v in _case_tests(session, case).values()]
+    failed_gates = sum(1 for g in data["gates"].values() if not g["passed"])
+    if "failed" in outcomes or "error" in outcomes or failed_gates:
+        return "fail"
+    if "xfailed" in outcomes or "xpassed" in outcomes:
+        return "pass (with expected failures)"
+    return "pass"
+
+
+def _summary_rows(session, cases) -> List[List[Any]]:
+    rows = []
+    for case, data in cases.items():
+        kind, readme = _case_readme(case)
+        outcomes: Dict[str, int] = {}
+        for v in _case_tests(session, case).values():
+            outcomes[v["outcome"]] = outcomes.get(v["outcome"], 0) + 1
+        held = sum(1 for g in data["gates"].values() if g["passed"])
+        rows.append([(case, f"case-{case}"), kind, _what_it_checks(readme), _case_verdict(session, case, data),
+                     ", ".join(f"{n} {k}" for k, n in sorted(outcomes.items())),
+                     f"{held} of {len(data['gates'])}", _headline(data)])
+    # Validation first (the claims against experiment), then verification, each alphabetical.
+    rows.sort(key=lambda r: (r[1] != "validation", r[0][0]))
+    return rows
+
+
+def _case_section(doc: "_Doc", session, case: str, data: Dict[str, Any], results: Path, figdir: Path,
+                  rel_repo: Path) -> None:
+    """One case: what it is, its results (tables, pictures, figures), then its gates and
+    numbers folded, and the tests that did not simply pass."""
+    kind, readme = _case_readme(case)
+    doc.h(2, f"Case: {case}", f"case-{case}")
+    title = _what_it_checks(readme)
+    if title:
+        doc.p(f"{kind.capitalize()}: {title}. Verdict: {_case_verdict(session, case, data)}.")
+    if readme:
+        doc.link(f"{case}: what it checks and why (README)", str(rel_repo / readme))
+    # Results first: the case's own tables and pictures, then its figures.
+    for t in data.get("tables", {}).values():
+        if t.get("caption"):
+            doc.p(f"{t['caption']} ({t['tier']} tier)")
+        doc.table(t["header"], t["rows"])
+    for pic in data.get("pictures", {}).values():
+        src = results / pic["file"]
+        if src.is_file():
+            dst = figdir / Path(pic["file"]).name
+            shutil.copyfile(src, dst)
+            doc.image(f"figures/{dst.name}", f"{case}: {pic['caption']} ({pic['tier']} tier)")
+    for fig in _figures(case, data, results, figdir):
+        anchor = f"fig-{case}-{fig['kind']}" if fig["kind"] == "work_precision" else ""
+        doc.image(fig["file"], fig["caption"], anchor)
+    bad = [[k, v["outcome"], v["reason"]] for k, v in _case_tests(session, case).items()
+           if v["outcome"] != "passed"]
+    if bad:
+        doc.p("Tests that did not simply pass (expected failures carry their reason):")
+        doc.table(["test", "outcome", "reason"], bad, status_col=1)
+    if data["gates"]:
+        held = sum(1 for g in data["gates"].values() if g["passed"])
+        doc.fold(f"Gates: {held} of {len(data['gates'])} hold")
+        doc.table(["gate", "measured", "", "limit", "status", "tier", "what it checks"],
+                  [[g["name"], g["value"], g["op"], g["limit"], "pass" if g["passed"] else "fail", g["tier"],
+                    g["doc"]] for g in data["gates"].values()], status_col=4)
+        doc.unfold()
+    if data["metrics"]:
+        doc.fold(f"Metrics: {len(data['metrics'])} (those with a tolerance are regression baselines)")
+        doc.table(["metric", "value", "unit", "baseline tolerance", "tier", "meaning"],
+                  [[mm["name"], mm["value"], mm["unit"],
+                    ", ".join(x for x in (f"rtol {mm['rtol']}" if mm["rtol"] is not None else "",
+                                          f"atol {mm['atol']}" if mm["atol"] is not None else "") if x),
+                    mm["tier"], mm["doc"]] for mm in data["metrics"].values()])
+        doc.unfold()
+    slopes = [[s["name"], s["kind"], s.get("label") or "", s["slope"]]
+              for s in data["series"].values() if s.get("slope") is not None]
+    if slopes:
+        doc.fold(f"Fitted slopes: {len(slopes)} series")
+        doc.table(["series", "kind", "label", "fitted log-log slope"], slopes)
+        doc.unfold()
+    if data["runs"]:
+        doc.fold(f"Solver runs: {len(data['runs'])} (cost)")
+        doc.table(["run", "status", "steps", "particles", "wall s", "particle-steps/s", "ns per particle-step",
+                   "peak memory MB"],
+                  [[name, r.get("status", r["returncode"]), r.get("steps"), r.get("particles"),
+                    r.get("wall_seconds"), r.get("particle_steps_per_second"),
+                    1e9 / r["particle_steps_per_second"] if r.get("particle_steps_per_second") else None,
+                    (r.get("peak_memory_bytes") or 0) / 1e6 or None] for name, r in data["runs"].items()])
+        doc.unfold()
 
 
 def write_report(results: Path, out: Path, tier: str) -> Path:
@@ -284,20 +389,45 @@ def write_report(results: Path, out: Path, tier: str) -> Path:
     doc.p("Regenerate: scripts/vv run --tier " + tier + " && scripts/vv report --tier " + tier +
           ". Bless a changed baseline after review: scripts/vv bless CASE --tier " + tier + ".")
 
-    headline = _headline_work_precision(cases, figdir)
-    if headline:
-        doc.h(2, "Error against run time", "work-precision")
-        doc.p("For every verification case: error against solver wall time over its "
-              "resolution ladder (work-precision). Fitted log-log slopes in brackets; peer "
-              "codes' lines dashed where we have them.")
-        doc.image(headline, "work-precision, all cases")
+    doc.h(2, "Summary", "summary")
+    doc.p("One row per case (validation against experiment and published results first): what it "
+          "checks, its verdict, its tests and gates, and its headline number. The case name links "
+          "to its section; every section opens with its results and folds its gates.")
+    doc.table(["case", "kind", "what it checks", "verdict", "tests", "gates held", "headline"],
+              _summary_rows(session, cases), status_col=3, link_col=0)
+    if failed_gates:
+        doc.p("Failed gates:")
+        doc.table(["case", "gate", "measured", "", "limit", "what it checks"],
+                  [[c, g["name"], g["value"], g["op"], g["limit"], g["doc"]] for c, g in gates if not g["passed"]])
 
-    doc.h(2, "Gates", "gates")
+    wp = [(c, [s for s in d["series"].values() if s["kind"] == "work_precision"]) for c, d in cases.items()]
+    wp = [(c, g) for c, g in wp if g]
+    if wp:
+        doc.h(2, "Error against run time", "work-precision")
+        doc.p("Every verification case reports its error against solver wall time over its resolution "
+              "ladder (work-precision); each case's figure is in its section (peer codes' lines dashed "
+              "where we have them). Fitted log-log slopes (error per wall second):")
+        doc.table(["case", "series (slope)"],
+                  [[(c, f"fig-{c}-work_precision"),
+                    ", ".join(f"{s.get('label') or s['name']} ({_fmt(s['slope'])})" for s in g)] for c, g in wp],
+                  link_col=0)
+
+    doc.h(2, "Contents", "contents")
+    order = [r[0] for r in _summary_rows(session, cases)]
+    doc.contents([[f"Case: {name}", anchor] for name, anchor in order] +
+                 [["Appendix: every gate", "all-gates"], ["Appendix: tests by group", "tests"]])
+
+    for name, _ in order:
+        _case_section(doc, session, name, cases[name], results, figdir, rel_repo)
+
+    doc.h(2, "Appendix: every gate", "all-gates")
+    doc.fold(f"{len(gates)} gates, {len(failed_gates)} failed")
     doc.table(["case", "gate", "measured", "", "limit", "status", "what it checks"],
               [[c, g["name"], g["value"], g["op"], g["limit"], "pass" if g["passed"] else "fail",
                 g["doc"]] for c, g in gates], status_col=5)
+    doc.unfold()
 
-    doc.h(2, "Tests by case", "tests")
+    doc.h(2, "Appendix: tests by group", "tests")
     rows = []
     for group, g in sorted(_test_groups(session).items()):
         rows.append([group, g.get("passed", 0), g.get("failed", 0), g.get("xfailed", 0),
@@ -308,59 +438,6 @@ def write_report(results: Path, out: Path, tier: str) -> Path:
     if notable:
         doc.p("Tests that did not simply pass (expected failures carry their reason):")
         doc.table(["test", "outcome", "reason"], notable, status_col=1)
-
-    for case, data in cases.items():
-        doc.h(2, f"Case: {case}", case)
-        readme = None
-        for root in ("verification", "validation"):
-            if (REPO_ROOT / root / case / "README.md").is_file():
-                readme = rel_repo / root / case / "README.md"
-        if readme:
-            doc.link(f"{case}: what it checks and why (README)", str(readme))
-        # Results first: the case's own tables and pictures, then its gates and metrics.
-        for tname, t in data.get("tables", {}).items():
-            if t.get("caption"):
-                doc.p(f"{t['caption']} ({t['tier']} tier)")
-            doc.table(t["header"], t["rows"])
-        for pname, pic in data.get("pictures", {}).items():
-            src = results / pic["file"]
-            if src.is_file():
-                dst = figdir / Path(pic["file"]).name
-                shutil.copyfile(src, dst)
-                doc.image(f"figures/{dst.name}", f"{case}: {pic['caption']} ({pic['tier']} tier)")
-        if data["gates"]:
-            doc.table(["gate", "measured", "", "limit", "status", "tier", "what it checks"],
-                      [[g["name"], g["value"], g["op"], g["limit"],
-                        "pass" if g["passed"] else "fail", g["tier"], g["doc"]]
-                       for g in data["gates"].values()], status_col=4)
-        if data["metrics"]:
-            doc.table(["metric", "value", "unit", "baseline tolerance", "tier", "meaning"],
-                      [[mm["name"], mm["value"], mm["unit"],
-                        ", ".join(x for x in (f"rtol {mm['rtol']}" if mm["rtol"] is not None
-                                              else "", f"atol {mm['atol']}" if mm["atol"]
-                                              is not None else "") if x),
-                        mm["tier"], mm["doc"]] for mm in data["metrics"].values()])
-        slopes = [[s["name"], s["kind"], s.get("label") or "", s["slope"]]
-                  for s in data["series"].values() if s.get("slope") is not None]
-        if slopes:
-            doc.table(["series", "kind", "label", "fitted log-log slope"], slopes)
-        if data["runs"]:
-            doc.table(["run", "status", "steps", "particles", "wall s",
-                       "particle-steps/s", "ns per particle-step", "peak memory MB"],
-                      [[name, r.get("status", r["returncode"]), r.get("steps"),
-                        r.get("particles"), r.get("wall_seconds"),
-                        r.get("particle_steps_per_second"),
-                        1e9 / r["particle_steps_per_second"]
-                        if r.get("particle_steps_per_second") else None,
-                        (r.get("peak_memory_bytes") or 0) / 1e6 or None]
-                       for name, r in data["runs"].items()])
-        case_tests = _case_tests(session, case)
-        bad = [[k, v["outcome"], v["reason"]] for k, v in case_tests.items()
-               if v["outcome"] != "passed"]
-        if bad:
-            doc.table(["test", "outcome", "reason"], bad, status_col=1)
-        for fig in _figures(case, data, results, figdir):
-            doc.image(fig["file"], fig["caption"])
 
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>inchm V&amp;V report"
             f"</title><style>{_CSS}</style></head><body>\n" + "\n".join(doc.html) +

@@ -95,3 +95,28 @@ def test_report_from_records(fresh):
     page = index.read_text()
     assert "Verdict: FAIL" in page and "boom" in page and "figures/demo_convergence.png" in page
     assert (fresh / "report" / "index.md").read_text().count("| g |") == 2  # summary + case
+
+
+def test_report_summary_contents_and_folds(fresh):
+    """The report opens with a summary row per case (its headline gate, its verdict, a link to
+    its section), a table of contents, and folds each case's gates."""
+    from verification.vv.report import write_report
+    c = record.case("demo")
+    c.gate("first", 0.5, "<=", 1.0, "an ordinary gate")
+    c.gate("the claim", 2.0, "<=", 1.0, "the headline gate, failed", headline=True)
+    results = fresh / "results"
+    record.write_results(results)
+    (results / "session.json").write_text(json.dumps({
+        "revision": "abc", "machine": {"cpu": "x", "cores": 2, "system": "s", "python": "3"},
+        "tiers": ["quick"], "started": "now", "wall_seconds": 1.0, "exit_status": 1,
+        "tests": {"verification/demo/test_demo.py::test_x": {"outcome": "passed", "duration": 0.1,
+                                                             "reason": ""}}}))
+    md = (write_report(results, fresh / "report", "quick").parent / "index.md").read_text()
+    summary = md[md.index("## Summary"):md.index("## Contents")]
+    assert "[demo](#case-demo)" in summary and "the claim: 2 <= 1" in summary and "| fail |" in summary
+    assert "first: 0.5" not in summary  # a marked headline replaces the first gate
+    assert "Failed gates" in summary
+    assert '<a id="case-demo"></a>' in md and "- [Case: demo](#case-demo)" in md
+    section = md[md.index("## Case: demo"):md.index("## Appendix")]
+    assert "<details><summary>Gates: 1 of 2 hold</summary>" in section
+    assert md.index("## Summary") < md.index("## Case: demo") < md.index("## Appendix: every gate")
