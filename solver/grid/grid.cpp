@@ -1,5 +1,7 @@
 #include "grid/grid.hpp"
 
+#include <algorithm>
+
 namespace inchm {
 
 Grid::Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int fields)
@@ -15,6 +17,30 @@ Grid::Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int f
     contact_mass.assign(layer_size(), 0.0);
     contact_touching.assign(layer_size(), 0);
   }
+  active_ = {{0, n}};
+}
+
+void Grid::set_active(std::vector<NodeRange> ranges) {
+  // Zero [a, b) wherever it is not in the new ranges (both lists are sorted and disjoint).
+  auto zero = [&](std::size_t a, std::size_t b) {
+    for (auto* f : {&mass, &velocity_x, &velocity_y, &force_x, &force_y, &half_x, &half_y, &delta_x, &delta_y,
+                    &mass_gradient_x, &mass_gradient_y, &contact_heat, &contact_front})
+      if (!f->empty())
+        std::fill(f->begin() + static_cast<std::ptrdiff_t>(a), f->begin() + static_cast<std::ptrdiff_t>(b), 0.0);
+    std::fill(held.begin() + static_cast<std::ptrdiff_t>(a), held.begin() + static_cast<std::ptrdiff_t>(b), 0);
+  };
+  for (const auto& old : active_) {
+    std::size_t at = old.begin;
+    for (const auto& r : ranges) {
+      if (r.end <= at) continue;
+      if (r.begin >= old.end) break;
+      if (r.begin > at) zero(at, r.begin);
+      at = std::max(at, r.end);
+      if (at >= old.end) break;
+    }
+    if (at < old.end) zero(at, old.end);
+  }
+  active_ = std::move(ranges);
 }
 
 }  // namespace inchm

@@ -11,13 +11,28 @@
 /// layer_size() nodes, one per body; field f's node (i, j) is at index(i, j) + f * layer_size().
 /// A particle reaches its body's layer through its stencil (locate_particles folds the layer
 /// into the stencil's first row), so every stage that scatters or gathers works per field
-/// unchanged, and every node loop over node_count() covers all layers.
+/// unchanged.
+///
+/// Active nodes: node loops run over active() only, the index ranges that can hold anything
+/// this step. With one field that is the whole array, always. With several, each field's range
+/// covers the stencils of its particles (set_active at the start of the step, from the shape
+/// cache): a small fragment's field is a few rows, not a whole layer (the EFP case has 16
+/// fields, most of them small pieces). Outside the ranges every node array holds exactly what
+/// a loop over all nodes would leave at a massless node (zeros; contact_front, read only where
+/// a field has mass, is 0 there instead of -infinity): set_active zeroes what leaves a range.
+/// Reductions over the ranges keep the thread partition of the whole array
+/// (parallel_sums_active), so the results are the bits of a loop over every node.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace inchm {
+
+/// Node indices [begin, end).
+struct NodeRange {
+  std::size_t begin = 0, end = 0;
+};
 
 class Grid {
  public:
@@ -44,6 +59,11 @@ class Grid {
   int fields() const { return fields_; }
   /// Nodes in every node array: all layers.
   std::size_t node_count() const { return layer_size() * static_cast<std::size_t>(fields_); }
+  /// The node ranges node loops visit this step, sorted, disjoint, at most one per field.
+  const std::vector<NodeRange>& active() const { return active_; }
+  /// Make `ranges` (sorted, disjoint) the active nodes, zeroing every node array where a node
+  /// leaves them.
+  void set_active(std::vector<NodeRange> ranges);
 
   /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
   std::size_t index(int i, int j) const {
@@ -85,6 +105,7 @@ class Grid {
   double x_min_ = 0, y_min_ = 0, h_ = 1;
   int cells_x_ = 0, cells_y_ = 0;
   int fields_ = 1;
+  std::vector<NodeRange> active_;  ///< initially the whole array
 };
 
 }  // namespace inchm

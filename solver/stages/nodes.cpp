@@ -12,7 +12,7 @@ namespace inchm {
 void node_forces(Simulation& sim) {
   auto& ps = sim.particles;
   Grid& g = sim.grid;
-  scatter_to_nodes<2>(ps.size(), g.node_count(), {g.force_x.data(), g.force_y.data()}, sim.scatter_buffer,
+  scatter_to_nodes<2>(ps.size(), g, {g.force_x.data(), g.force_y.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double vs = ps.volume[p] * ps.stress_half[p];
                         const double hoop = sim.geometry.hoop(ps.y[p]);
@@ -27,28 +27,27 @@ void node_forces(Simulation& sim) {
 void constrained_velocity_at_n(Simulation& sim, std::vector<double>& vx, std::vector<double>& vy) {
   Grid& g = sim.grid;
   const auto cons = constraints(sim);
-  const std::size_t nodes = g.node_count();
-  vx = g.velocity_x;
-  vy = g.velocity_y;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nodes; ++i) {
+  vx.resize(g.node_count());
+  vy.resize(g.node_count());
+  for_active_nodes(g, [&](std::size_t i) {
+    vx[i] = g.velocity_x[i];
+    vy[i] = g.velocity_y[i];
     const double pos[2] = {g.node_x(g.i_of(i)), g.node_y(g.j_of(i))};
     for (const auto& c : cons) {
       if (!c.holds(pos)) continue;
       (c.axis == 0 ? vx : vy)[i] = c.normal_velocity;
     }
-  }
+  });
 }
 
 void advance_nodes(Simulation& sim) {
   Grid& g = sim.grid;
   const double dt = sim.dt;
   const auto cons = constraints(sim);
-  const std::size_t nodes = g.node_count();
   bool friction = false;
   for (const auto& c : cons) friction = friction || c.friction > 0.0;
   // Boundary impulse: (m_i dv_i - dt f_i) is the reaction impulse of the constraint.
-  const auto sums = parallel_sums<5>(nodes, [&](std::size_t i, std::array<double, 5>& acc) {
+  const auto sums = parallel_sums_active<5>(g, [&](std::size_t i, std::array<double, 5>& acc) {
     const double m = g.mass[i];
     g.held[i] = 0;
     if (!(m > 0.0)) {

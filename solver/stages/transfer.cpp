@@ -129,8 +129,8 @@ void locate_particles(Simulation& sim) {
 void project_to_grid(Simulation& sim) {
   auto& ps = sim.particles;
   Grid& g = sim.grid;
-  scatter_to_nodes<3>(ps.size(), g.node_count(), {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()},
-                      sim.scatter_buffer, [&](std::size_t p, std::array<double*, 3>& out) {
+  scatter_to_nodes<3>(ps.size(), g, {g.mass.data(), g.velocity_x.data(), g.velocity_y.data()}, sim.scatter_buffer,
+                      [&](std::size_t p, std::array<double*, 3>& out) {
                         const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];
                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                           out[0][i] += s * m;
@@ -142,16 +142,14 @@ void project_to_grid(Simulation& sim) {
 }
 
 void node_velocities_from_momentum(Grid& g) {
-  const std::size_t nodes = g.node_count();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nodes; ++i) {
+  for_active_nodes(g, [&](std::size_t i) {
     if (g.mass[i] > 0.0) {
       g.velocity_x[i] /= g.mass[i];
       g.velocity_y[i] /= g.mass[i];
     } else {
       g.velocity_x[i] = g.velocity_y[i] = 0.0;
     }
-  }
+  });
 }
 
 }  // namespace inchm

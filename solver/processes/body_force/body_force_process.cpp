@@ -75,7 +75,7 @@ class BodyForceProcess final : public Process {
   void add_node_force(Simulation& sim) {
     const auto& ps = sim.particles;
     Grid& g = sim.grid;
-    const std::size_t n = ps.size(), nodes = g.node_count();
+    const std::size_t n = ps.size(), nodes = g.node_count();  // node_x_/y_ hold sums on the active nodes only
     gx_.resize(n);
     gy_.resize(n);
     // Time-centred like the pressure: the node velocity update is a midpoint rule.
@@ -83,7 +83,7 @@ class BodyForceProcess final : public Process {
     node_x_.resize(nodes);
     node_y_.resize(nodes);
     // The same weights S_ip as the mass projection: with uniform g every node gets f = m_i g.
-    scatter_to_nodes<2>(n, nodes, {node_x_.data(), node_y_.data()}, sim.scatter_buffer,
+    scatter_to_nodes<2>(n, g, {node_x_.data(), node_y_.data()}, sim.scatter_buffer,
                         [&](std::size_t p, std::array<double*, 2>& out) {
                           const double fx = ps.mass[p] * gx_[p], fy = ps.mass[p] * gy_[p];
                           for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
@@ -91,11 +91,10 @@ class BodyForceProcess final : public Process {
                             out[1][i] += s * fy;
                           });
                         });
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < nodes; ++i) {
+    for_active_nodes(g, [&](std::size_t i) {
       g.force_x[i] += node_x_[i];
       g.force_y[i] += node_y_[i];
-    }
+    });
   }
 
   /// The work dt f_body . v^{n+1/2} and the impulse dt f_body into the ledger.
@@ -103,7 +102,7 @@ class BodyForceProcess final : public Process {
     const Grid& g = sim.grid;
     // The constrained half-step velocities of advance_nodes: a wall's normal component is zero,
     // so the body force does no work through it (the wall's reaction takes that part).
-    const auto sums = parallel_sums<3>(g.node_count(), [&](std::size_t i, std::array<double, 3>& acc) {
+    const auto sums = parallel_sums_active<3>(g, [&](std::size_t i, std::array<double, 3>& acc) {
       acc[0] += node_x_[i] * g.half_x[i] + node_y_[i] * g.half_y[i];
       acc[1] += node_x_[i];
       acc[2] += node_y_[i];

@@ -31,8 +31,9 @@ class ContactProcess final : public Process {
   std::vector<PlacedStage> stages(const Simulation& sim) override {
     std::vector<PlacedStage> out{
         {{"project_with_mass_gradient",
-          "node mass and momentum, v_i^n, and each body's mass gradient sum_p m_p grad S_ip (its interface "
-          "normal), per body's velocity field",
+          "the nodes each velocity field's particles reach this step (the node loops skip the rest), then node "
+          "mass and momentum, v_i^n, and each body's mass gradient sum_p m_p grad S_ip (its interface normal), per "
+          "body's velocity field",
           &project_with_mass_gradient,
           {{"shape", "particles.mass", "particles.velocity"},
            {"grid.mass", "grid.velocity_n", "grid.mass_gradient"},
@@ -84,11 +85,46 @@ class ContactProcess final : public Process {
   }
 };
 
+/// The grid's active nodes this step: per field, the index range from the first node of its
+/// particles' stencils to the last of their zero-padded 3 x 3 blocks (or larger stencils), so
+/// the node loops of the step skip the empty rows of every layer (grid/grid.hpp). Cost: one
+/// pass over the shape cache.
+void find_active_nodes(Simulation& sim) {
+  Grid& g = sim.grid;
+  const auto& sc = sim.shape;
+  const std::size_t n = sim.particles.size(), layer = g.layer_size();
+  const auto fields = static_cast<std::size_t>(g.fields());
+  std::vector<std::size_t> lo(fields, g.node_count()), hi(fields, 0);
+#pragma omp parallel
+  {
+    std::vector<std::size_t> my_lo(fields, g.node_count()), my_hi(fields, 0);
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      const ShapeWeights c = weights_of(sc, p);
+      const std::size_t first = g.index(c.first_i, c.first_j);
+      const std::size_t last = g.index(c.first_i + std::max(c.count_i, 3) - 1, c.first_j + std::max(c.count_j, 3) - 1);
+      const std::size_t f = first / layer;
+      my_lo[f] = std::min(my_lo[f], first);
+      my_hi[f] = std::max(my_hi[f], last + 1);
+    }
+#pragma omp critical
+    for (std::size_t f = 0; f < fields; ++f) {
+      lo[f] = std::min(lo[f], my_lo[f]);
+      hi[f] = std::max(hi[f], my_hi[f]);
+    }
+  }
+  std::vector<NodeRange> active;
+  for (std::size_t f = 0; f < fields; ++f)
+    if (lo[f] < hi[f]) active.push_back({lo[f], hi[f]});
+  g.set_active(std::move(active));
+}
+
 }  // namespace
 
 void project_with_mass_gradient(Simulation& sim) {
   const auto& ps = sim.particles;
   Grid& g = sim.grid;
+  find_active_nodes(sim);
   // One pass for the projection and the mass gradient (a second stencil walk cost 1.6 % of a
   // contact step, callgrind). The gradient, which only gives the interface normal, weighs each
   // particle by its cross-section mass m_p / (2 pi y_p) in axisymmetric geometry: a torus's mass
@@ -97,7 +133,7 @@ void project_with_mass_gradient(Simulation& sim) {
   // (measured on the EFP case: the penetrator's axis row pushed into the plate ahead of its
   // nose). In planar geometry the weight is 1, so the same bits.
   scatter_to_nodes<5>(
-      ps.size(), g.node_count(),
+      ps.size(), g,
       {g.mass.data(), g.velocity_x.data(), g.velocity_y.data(), g.mass_gradient_x.data(), g.mass_gradient_y.data()},
       sim.scatter_buffer, [&](std::size_t p, std::array<double*, 5>& out) {
         const double m = ps.mass[p], mu = m * ps.u[p], mw = m * ps.w[p];

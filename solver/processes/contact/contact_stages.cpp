@@ -68,10 +68,30 @@ inline Held held_at(const Grid& g, std::size_t i) {
   return {(bits & 1u) != 0, (bits & 2u) != 0};
 }
 
+/// Which fields are active at a node of the layer: field f's active range in layer
+/// coordinates [lo[f], hi[f]) (empty for a field without particles). Outside it every node
+/// array of field f is zero (grid/grid.hpp), so a node loop may skip the field there.
+struct LayerSpans {
+  std::vector<std::size_t> lo, hi;
+  explicit LayerSpans(const Grid& g)
+      : lo(static_cast<std::size_t>(g.fields()), 0), hi(static_cast<std::size_t>(g.fields()), 0) {
+    const std::size_t layer = g.layer_size();
+    for (const auto& r : g.active())
+      for (std::size_t f = r.begin / layer; f < lo.size() && f * layer < r.end; ++f) {
+        lo[f] = r.begin > f * layer ? r.begin - f * layer : 0;
+        hi[f] = std::min(r.end - f * layer, layer);
+      }
+  }
+  bool has(int f, std::size_t i) const {
+    const auto k = static_cast<std::size_t>(f);
+    return i >= lo[k] && i < hi[k];
+  }
+};
+
 /// Step 1: at the candidate nodes (two or more bodies present) the heaviest body and its unit
 /// outward normal, without the components a wall or the axis holds there; elsewhere a zero
 /// normal, which the later steps read as "no contact here".
-void find_interface_normals(Grid& g) {
+void find_interface_normals(Grid& g, const LayerSpans& spans) {
   const int fields = g.fields();
   const std::size_t layer = g.layer_size();
 #pragma omp parallel for schedule(static)
@@ -79,6 +99,7 @@ void find_interface_normals(Grid& g) {
     double heaviest = 0.0;
     int present = 0, ref = 0;
     for (int f = 0; f < fields; ++f) {
+      if (!spans.has(f, i)) continue;  // zero mass there
       const double m = g.mass[i + f * layer];
       if (!(m > 0.0)) continue;
       ++present;
@@ -106,20 +127,19 @@ void scatter_contact_fronts(Simulation& sim) {
   Grid& g = sim.grid;
   const auto& ps = sim.particles;
   const std::size_t layer = g.layer_size();
-  scatter_max_to_nodes(ps.size(), g.node_count(), g.contact_front.data(), sim.scatter_buffer,
-                       [&](std::size_t p, double* out) {
-                         const int f = ps.field[p];
-                         const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
-                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
-                           if (!(s > 0.0)) return;  // the stencil's zero padding
-                           const std::size_t i = k - static_cast<std::size_t>(f) * layer;
-                           const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
-                           if (nx == 0.0 && ny == 0.0) return;
-                           const double sign = f == g.contact_ref[i] ? 1.0 : -1.0;
-                           const double reach = sign * (x * nx + y * ny) + std::abs(nx) * lx + std::abs(ny) * ly;
-                           out[k] = std::max(out[k], reach);
-                         });
-                       });
+  scatter_max_to_nodes(ps.size(), g, g.contact_front.data(), sim.scatter_buffer, [&](std::size_t p, double* out) {
+    const int f = ps.field[p];
+    const double x = ps.x[p], y = ps.y[p], lx = ps.half_x[p], ly = ps.half_y[p];
+    for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t k, double s, double, double) {
+      if (!(s > 0.0)) return;  // the stencil's zero padding
+      const std::size_t i = k - static_cast<std::size_t>(f) * layer;
+      const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
+      if (nx == 0.0 && ny == 0.0) return;
+      const double sign = f == g.contact_ref[i] ? 1.0 : -1.0;
+      const double reach = sign * (x * nx + y * ny) + std::abs(nx) * lx + std::abs(ny) * ly;
+      out[k] = std::max(out[k], reach);
+    });
+  });
 }
 
 /// What the node corrections of step 3 read besides the grid, fixed for the step.
@@ -267,8 +287,10 @@ inline double share_residual(Grid& g, const ContactStep& c, std::size_t i, Held 
 /// Step 3 at layer node i: the corrections where bodies touch, and the heat -W/m they leave
 /// for contact_heating. acc: 0 contact work W, 1 residual momentum spread |R|, 2 nodes in
 /// contact.
-inline void correct_node(Grid& g, const ContactStep& c, std::size_t i, std::array<double, 3>& acc) {
-  for (int f = 0; f < c.fields; ++f) g.contact_heat[i + f * c.layer] = 0.0;
+inline void correct_node(Grid& g, const ContactStep& c, const LayerSpans& spans, std::size_t i,
+                         std::array<double, 3>& acc) {
+  for (int f = 0; f < c.fields; ++f)
+    if (spans.has(f, i)) g.contact_heat[i + f * c.layer] = 0.0;  // zero outside already
   g.contact_mass[i] = 0.0;
   g.contact_touching[i] = 0;
   const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
@@ -293,10 +315,11 @@ inline void correct_node(Grid& g, const ContactStep& c, std::size_t i, std::arra
 void resolve_contact(Simulation& sim) {
   Grid& g = sim.grid;
   const ContactStep c = contact_step(sim);
-  find_interface_normals(g);
+  const LayerSpans spans(g);
+  find_interface_normals(g, spans);
   if (c.gap_check) scatter_contact_fronts(sim);
   const auto sums =
-      parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) { correct_node(g, c, i, acc); });
+      parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) { correct_node(g, c, spans, i, acc); });
   sim.ledger["contact_work"] += sums[0];
   sim.ledger["contact_impulse_residual"] += sums[1];
   sim.contact_nodes = static_cast<long>(sums[2]);

@@ -51,7 +51,7 @@ void reproject_half_step(Simulation& sim, std::vector<double>& px, std::vector<d
   // m_i (P I dv)_i = sum_p S_ip m_p (I dv)_p.
   px.resize(nodes);
   py.resize(nodes);
-  scatter_to_nodes<2>(n, nodes, {px.data(), py.data()}, sim.scatter_buffer,
+  scatter_to_nodes<2>(n, g, {px.data(), py.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double mx = ps.mass[p] * ix[p], my = ps.mass[p] * iy[p];
                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {

@@ -34,7 +34,7 @@ void smooth_velocity_in_shocks(Simulation& sim) {
   std::vector<double>& mvx = g.delta_x;
   std::vector<double>& mvy = g.delta_y;
   std::vector<double>& mswitch = g.force_x;
-  scatter_to_nodes<3>(ps.size(), g.node_count(), {mvx.data(), mvy.data(), mswitch.data()}, sim.scatter_buffer,
+  scatter_to_nodes<3>(ps.size(), g, {mvx.data(), mvy.data(), mswitch.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 3>& out) {
                         const double q = ps.visc_q[p];
                         const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + 1e-300) : 0.0;
@@ -46,9 +46,7 @@ void smooth_velocity_in_shocks(Simulation& sim) {
                           out[2][i] += s * m * sw;
                         });
                       });
-  const std::size_t nodes = g.node_count();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nodes; ++i) {
+  for_active_nodes(g, [&](std::size_t i) {
     const double m = g.mass[i];
     if (m > 0.0) {
       mvx[i] /= m;  // vbar_i
@@ -57,7 +55,7 @@ void smooth_velocity_in_shocks(Simulation& sim) {
     } else {
       mvx[i] = mvy[i] = mswitch[i] = 0.0;
     }
-  }
+  });
   const bool to_internal = sim.settings.smoothing_to_internal;
   // Per particle, the heat is measured in the frame of the local mean velocity vbar_p, where
   // the relaxation is a contraction: h_p = m/2 (|v - vbar_p|^2 - |v' - vbar_p|^2) >= 0. The

@@ -125,7 +125,7 @@ void node_forces_with_deviator(Simulation& sim) {
   //   f_x = sum V [(P + q) dS/dx - (S_xx dS/dx + S_xy dS/dy)],
   //   f_y = sum V [(P + q)(dS/dy + h S) - (S_xy dS/dx + S_yy dS/dy + S_tt h S)].
   // Fluid particles in the same scene have S* = 0.
-  scatter_to_nodes<2>(ps.size(), g.node_count(), {g.force_x.data(), g.force_y.data()}, sim.scatter_buffer,
+  scatter_to_nodes<2>(ps.size(), g, {g.force_x.data(), g.force_y.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 2>& out) {
                         const double v = ps.volume[p];
                         const double vs = v * ps.stress_half[p];
