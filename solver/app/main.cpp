@@ -3,6 +3,7 @@
 //   inchm check SCENE.toml [--set key.path=value]... [--contracts]
 //   inchm keys [--markdown]
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,12 @@ int main(int argc, char** argv) {
   } catch (const inchm::NumericalFailure& e) {
     std::cerr << "error: numerical failure: " << e.what() << "\n";
     return inchm::kExitNumericalFailure;
+  } catch (const std::bad_alloc&) {
+    // The grid is checked against the memory available when the scene is read; what is left
+    // (particles, output buffers) ends here, still as bad input: the scene asks for too much.
+    std::cerr << "error: out of memory: the scene needs more memory than this machine could give (use a larger "
+                 "grid.cell, fewer particles per cell or a smaller domain)\n";
+    return inchm::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -147,7 +147,46 @@ int whole_cells(double extent, double h, const Block& grid, const std::string& k
   if (rounded < 1 || std::abs(n - static_cast<double>(rounded)) > 1e-6 * std::max(1.0, n))
     grid.fail(key, "the extent (" + std::to_string(extent) + ") must be a whole number of cells of size " +
                        std::to_string(h) + " (got " + std::to_string(n) + ")");
+  if (rounded > 100'000'000)  // 1e8 cells in one direction: far past any machine's memory in 2D
+    grid.fail("cell", "gives " + std::to_string(rounded) + " cells along " + key.substr(0, 1) +
+                          " (at most 1e8 in a direction): use a larger cell");
   return static_cast<int>(rounded);
+}
+
+/// Memory the machine can still give (MemAvailable of /proc/meminfo) [bytes]; 0 when unknown.
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024.0;
+  return 0.0;
+}
+
+/// The node arrays against the memory the machine has: a grid too fine for it is an input
+/// error naming grid.cell with the numbers, not a std::bad_alloc in the middle of the set-up.
+/// Per node and velocity field: 9 double arrays and a byte (every scene), 4 more doubles with
+/// contact, and the scatter's per-thread buffers (up to 5 doubles per thread; 2 threads
+/// counted). Particles are not counted here (they are seeded later; a scene's particles take
+/// ~0.5 kB each).
+void check_node_memory(const Scene& s) {
+  double fields = 1.0;
+  if (s.contact) {
+    fields = static_cast<double>(s.bodies.size());
+    if (s.contact->text("fields") == "fragments")
+      fields = std::max(fields, static_cast<double>(s.contact->integer("max_fields")));
+  }
+  const double nodes = (s.cells_x + 1.0 + 6.0) * (s.cells_y + 1.0 + 6.0) * fields;
+  const double per_node = 8.0 * (9.0 + (s.contact ? 4.0 : 0.0) + 5.0 * 2.0) + 1.0;
+  const double need = nodes * per_node, have = available_memory_bytes();
+  if (have > 0.0 && need > have) {
+    std::ostringstream os;
+    os << "the grid needs about " << need / 1073741824.0 << " GiB for its node arrays (" << s.cells_x << " x "
+       << s.cells_y << " cells, " << fields << " velocity field(s), " << per_node << " bytes per node), more than the "
+       << have / 1073741824.0 << " GiB this machine has available: use a larger cell or a smaller domain";
+    s.grid.fail("cell", os.str());
+  }
 }
 
 }  // namespace
@@ -479,6 +518,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   read_bodies(s, root);
   read_body_force(s, root);
   read_contact(s, root);
+  check_node_memory(s);
   read_monitors(s, root);
   return s;
 }

@@ -23,6 +23,10 @@ const BlockSpec& run() {
                 "bound on a particle's relative volume change per step: dt * |div v| <= this", "(0, 1)"),
        quantity("min_dt_fraction", "1e-6", units::dimensionless(),
                 "the run fails (exit 3) when dt falls below this fraction of the first step's dt"),
+       quantity("step_budget", "1e9", units::dimensionless(),
+                "the run fails (exit 3) when the steps still needed at the current dt, (end_time - t) / dt, exceed "
+                "this many (a time step collapsed from the first step on, e.g. by an absurd speed)",
+                "> 0"),
        integer("max_steps", "100000000", "stop (status ok, reason max_steps) after this many steps", ">= 1"),
        quantity("progress_interval", "\"2 s\"", units::time(),
                 "wall-clock seconds between progress lines [given in s]")}};

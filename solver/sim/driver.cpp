@@ -21,6 +21,7 @@
 #include "sim/output_folder.hpp"
 #include "sim/restore.hpp"
 #include "sim/simulation.hpp"
+#include "stages/stages.hpp"
 
 namespace inchm {
 namespace fs = std::filesystem;
@@ -204,11 +205,19 @@ void TimeLoop::take_step(double dt) {
 }
 
 void TimeLoop::check_time_step(double dt, double first_dt) const {
+  // Two tests: dt against the first step's (a collapse during the run), and the steps still
+  // needed against run.step_budget (a step that was tiny from the start, e.g. a body given an
+  // absurd speed: the first test never fires there).
   const double min_dt_fraction = scene_.run.real("min_dt_fraction");
-  if (dt >= min_dt_fraction * first_dt && std::isfinite(dt)) return;
+  const double budget = scene_.run.real("step_budget");
+  const double needed = (scene_.run.real("end_time") - sim_.time) / dt;
+  const bool collapsed = !(dt >= min_dt_fraction * first_dt && std::isfinite(dt));
+  if (!collapsed && needed <= budget) return;
   std::ostringstream os;
-  os << "time step collapsed: dt = " << dt << " us at t = " << sim_.time << " us, step " << sim_.step
-     << " (first step had " << first_dt << "; limit min_dt_fraction = " << min_dt_fraction << ")";
+  os << "time step collapsed: dt = " << dt << " us at t = " << sim_.time << " us, step " << sim_.step;
+  if (collapsed) os << " (first step had " << first_dt << "; limit min_dt_fraction = " << min_dt_fraction << ")";
+  else os << ": " << needed << " more steps to end_time, over run.step_budget = " << budget;
+  os << "; fastest signal: " << fastest_particle(sim_);
   throw NumericalFailure(os.str());
 }
 

@@ -273,6 +273,37 @@ void remove_outflow(Simulation& sim) {
   sim.index_materials();
 }
 
+namespace {
+
+/// Particle p's signal speed for the time step: c + |v| + the viscous terms, which act as
+/// extra signal speeds (q / (rho c) for the linear part, a diffusion-like limit for the
+/// quadratic part) [cm/us].
+inline double signal_speed(const ParticleStore& ps, std::size_t p, const SchemeSettings& s, double h) {
+  const double c = ps.sound_speed[p];
+  const double speed = std::sqrt(ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]);
+  const double compress = ps.div_n[p] < 0.0 ? -ps.div_n[p] : 0.0;
+  const double viscous = 2.0 * (s.c_linear * c + s.c_quadratic * h * compress);
+  return c + speed + viscous;
+}
+
+}  // namespace
+
+std::string fastest_particle(const Simulation& sim) {
+  const auto& ps = sim.particles;
+  std::size_t best = 0;
+  double fastest = -1.0;
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    const double v = signal_speed(ps, p, sim.settings, sim.grid.h());
+    if (v > fastest) fastest = v, best = p;
+  }
+  if (fastest < 0.0) return "no particles";
+  std::ostringstream os;
+  os << "particle " << ps.id[best] << " (material " << sim.materials[ps.material[best]].name << ") at (" << ps.x[best]
+     << ", " << ps.y[best] << ") cm: speed " << std::hypot(ps.u[best], ps.w[best]) << " cm/us, sound speed "
+     << ps.sound_speed[best] << " cm/us, signal speed " << fastest << " cm/us (the rest is artificial viscosity's)";
+  return os.str();
+}
+
 void choose_time_step(Simulation& sim) {
   const auto& ps = sim.particles;
   const double h = sim.grid.h();
@@ -281,13 +312,7 @@ void choose_time_step(Simulation& sim) {
   double fastest = 0.0, fastest_rate = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : fastest, fastest_rate)
   for (std::size_t p = 0; p < n; ++p) {
-    const double c = ps.sound_speed[p];
-    const double speed = std::sqrt(ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]);
-    // The viscous terms act as extra signal speeds: q / (rho c) for the linear part and a
-    // diffusion-like limit for the quadratic part.
-    const double compress = ps.div_n[p] < 0.0 ? -ps.div_n[p] : 0.0;
-    const double viscous = 2.0 * (s.c_linear * c + s.c_quadratic * h * compress);
-    fastest = std::max(fastest, c + speed + viscous);
+    fastest = std::max(fastest, signal_speed(ps, p, s, h));
     fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
   }
   // Solids add the longitudinal elastic wave's limit as a stage of their own (strength_time_step).

@@ -12,6 +12,7 @@
 /// (none with numerics.half_step_velocity = "reprojected": processes/reprojection/).
 /// Optional physics adds its own stages (solver/processes/).
 
+#include <string>
 #include <vector>
 
 namespace inchm {
@@ -34,6 +35,9 @@ void update_particles(Simulation& sim);        ///< density, energy, velocity (F
 void equation_of_state(Simulation& sim);       ///< P^{n+1}, c^{n+1}
 void remove_outflow(Simulation& sim);          ///< particles leaving through outflow sides
 void choose_time_step(Simulation& sim);        ///< CFL limit for the next step
+/// The particle with the largest time-step signal speed, described for an error message
+/// (id, material, place, speeds).
+std::string fastest_particle(const Simulation& sim);
 
 /// Node velocity at time n with the walls' normal velocities imposed (for the predictor, which
 /// must not see the unconstrained projection next to a wall). Not a stage.

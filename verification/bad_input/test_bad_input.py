@@ -101,3 +101,36 @@ def test_time_step_collapse_stops_the_run(out_dir):
     summary = read_summary(out_dir)
     assert summary["status"] == "failed"
     assert len(snapshot_files(out_dir, prefix="failure_")) == 1
+
+
+def test_absurd_speed_stops_on_the_step_budget(out_dir):
+    """A body thrown at 1e30 km/s makes the first time step ~1e-32 us, so dt never falls
+    below run.min_dt_fraction of the first step's and the run used to crawl on (ETA 1e25 h).
+    The steps still needed, (end_time - t) / dt, against run.step_budget stop it: exit 3, the
+    particle that set dt named, a last dump."""
+    proc = run_inchm(VERIFICATION / "sod" / "sod_x.toml", out_dir,
+                     sets=['bodies.0.velocity=["1e30 km/s", 0]'], timeout=60)
+    assert proc.returncode == NUMERICAL_FAILURE, proc.stderr
+    assert "time step collapsed" in proc.stderr and "run.step_budget" in proc.stderr
+    assert re.search(r"fastest signal: particle \d+ \(material gas\) at \(", proc.stderr), proc.stderr
+    assert read_summary(out_dir)["status"] == "failed"
+    assert len(snapshot_files(out_dir, prefix="failure_")) == 1
+
+
+def test_grid_too_large_for_the_machine(out_dir):
+    """A grid whose node arrays need more memory than the machine has is refused before
+    anything is allocated (it used to end in an uncaught std::bad_alloc, exit 1): exit 2, the
+    key grid.cell and the sizes named, no output folder."""
+    proc = run_inchm(VERIFICATION / "sod" / "sod_x.toml", out_dir,
+                     sets=["grid.cell=0.0000030517578125", "grid.y_max=0.5", "bodies.0.shape.y_max=0.5",
+                           "bodies.1.shape.y_max=0.5"], timeout=60)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    assert "grid.cell" in proc.stderr and "GiB" in proc.stderr and "available" in proc.stderr, proc.stderr
+    assert not (out_dir / "summary.json").exists()
+
+
+def test_cells_past_any_machine(out_dir):
+    """1e9 cells along one direction overflowed the cell count; now an input error."""
+    proc = run_inchm(VERIFICATION / "sod" / "sod_x.toml", out_dir, sets=["grid.cell=5e-10"], timeout=60)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    assert "grid.cell" in proc.stderr and "at most 1e8" in proc.stderr, proc.stderr
