@@ -96,17 +96,20 @@ def measure(thickness, cell):
 def outcome_row(r):
     m = r["m"]
     plates = ", ".join(f"{v:.3f} km/s ({mass:.2f} g)" for mass, v in r["plates"]) or "-"
-    return [f"{r['thickness']:.1f}", f"{r['cell']:g}", "yes" if m["perforated"] else "no", r["rear_count"],
+    through = m["penetration_depth_cm"] > r["thickness"]
+    return [f"{r['thickness']:.1f}", f"{r['cell']:g}", "yes" if m["perforated"] else "no",
+            "yes" if through else "no (spall only)" if m["perforated"] else "no", r["rear_count"],
             r["target_rear_count"], plates, m["hole_diameter_cm"], m["entrance_diameter_cm"],
             m["penetration_depth_cm"], m["arrest_time_us"], m["residual_velocity_km_s"],
             m["penetrator_main_mass_g"]]
 
 
-OUTCOME_HEADER = ["plate cm", "cell cm", "perforated", "rear fragments", "of the target (not dust)",
+OUTCOME_HEADER = ["plate cm", "cell cm", "perforated", "penetrator through the plate", "rear fragments",
+                  "of the target (not dust)",
                   "two heaviest target rear pieces", "hole (min channel) cm", "entrance cm",
                   "penetration depth cm", "arrest us", "residual velocity km/s", "penetrator left g"]
-PAPER_ROWS = [["4.0", "0.025 (paper)", "yes", 2, 2, "0.35 / 0.065 km/s", "1.3", "-", "-", "-", "-", "-"],
-              ["4.2", "0.025 (paper)", "no", 0, 0, "-", "-", "1.5 (at 120 us)", "-", "about 80", "-", "-"]]
+PAPER_ROWS = [["4.0", "0.025 (paper)", "yes", "-", 2, 2, "0.35 / 0.065 km/s", "1.3", "-", "-", "-", "-", "-"],
+              ["4.2", "0.025 (paper)", "no", "no", 0, 0, "-", "-", "1.5 (at 120 us)", "-", "about 80", "-", "-"]]
 
 
 def draw_penetration(r, png: Path):
@@ -228,6 +231,10 @@ def test_efp_thickness_sweep(tmp_path):
     limit = next((t for t, p in zip(SWEEP, perforated) if not p), None)
     CASE.metric("perforation_limit_sweep_cm", limit if limit is not None else math.inf, "cm",
                 doc=f"thinnest plate of the sweep not perforated at {SWEEP_CELL:g} cm (inf: all perforated)")
+    held = next((t for t in SWEEP if measure(t, SWEEP_CELL)["m"]["penetration_depth_cm"] <= t), None)
+    CASE.metric("penetrator_limit_sweep_cm", held if held is not None else math.inf, "cm",
+                doc=f"thinnest plate of the sweep the penetrator does not pass (depth <= thickness) at "
+                    f"{SWEEP_CELL:g} cm; thinner plates may still count as perforated by a rear spall scab")
     tate_depth = semi_infinite_depth()
     CASE.metric("tate_semi_infinite_depth_cm", tate_depth, "cm",
                 doc="Alekseevskii-Tate penetration into semi-infinite target steel (validation/efp/tate.py)")
@@ -252,7 +259,14 @@ def draw_sweep(rows, tate_depth, png: Path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t = [r["thickness"] for r in rows]
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, (ax, ad) = plt.subplots(1, 2, figsize=(11, 3.8))
+    ad.plot(t, [r["m"]["penetration_depth_cm"] for r in rows], "o-", label="penetrator's deepest point at 120 us")
+    ad.plot(t, t, "k:", label="plate thickness (above: the penetrator passed the rear face)")
+    ad.axhline(tate_depth, color="C3", ls="--", label=f"Alekseevskii-Tate semi-infinite depth {tate_depth:.2f} cm")
+    ad.axvspan(4.0, 4.2, color="0.85", label="the paper's limit")
+    ad.set_xlabel("plate thickness [cm]")
+    ad.set_ylabel("depth [cm]")
+    ad.legend(fontsize=7)
     ax.plot(t, [r["m"]["residual_velocity_km_s"] for r in rows], "o-", label="residual velocity of the penetrator")
     for r in rows:
         ax.annotate("perforated" if r["m"]["perforated"] else "held", (r["thickness"], 0.0), rotation=90,
