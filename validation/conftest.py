@@ -51,14 +51,15 @@ def pytest_collection_finish(session):
         _vc.pytest_collection_finish(session)
 
 
+# Per-test hooks reach only the conftest files on a test's own path: verification/conftest.py
+# never sees a validation test, so these forward always (before, a session of every case left
+# the validation tests out of its outcomes and their records kept the previous test's tier).
 def pytest_runtest_setup(item):
-    if _state["active"]:
-        _vc.pytest_runtest_setup(item)
+    _vc.pytest_runtest_setup(item)
 
 
 def pytest_runtest_logreport(report):
-    if _state["active"]:
-        _vc.pytest_runtest_logreport(report)
+    _vc.pytest_runtest_logreport(report)
 
 
 def pytest_sessionfinish(session, exitstatus):

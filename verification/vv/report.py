@@ -265,9 +265,18 @@ def _headline(data: Dict[str, Any]) -> str:
     marked_metrics = [m for m in data["metrics"].values() if m.get("headline")]
     if not marked and not marked_metrics and data["gates"]:
         marked = [next(iter(data["gates"].values()))]
+    def margin(g):  # how close a gate is to its limit (1: at the limit)
+        v, lim = abs(g["value"]), abs(g["limit"])
+        if g["op"] in ("<=", "<"):
+            return v / lim if lim > 0 else float("inf") if v > 0 else 0.0
+        return lim / v if v > 0 else float("inf")
+    note = ""
+    if len(marked) > 2:  # many rows of one claim (e.g. every Taylor row): the closest to its limit
+        note = f"closest to its limit of {len(marked)}: "
+        marked = [max(marked, key=margin)]
     parts = [f"{g['name']}: {_fmt(g['value'])} {g['op']} {_fmt(g['limit'])}" for g in marked]
     parts += [f"{m['name']} = {_fmt(m['value'])} {m['unit']}".rstrip() for m in marked_metrics]
-    return "; ".join(parts)
+    return note + "; ".join(parts)
 
 
 def _case_verdict(session, case: str, data: Dict[str, Any]) -> str:
