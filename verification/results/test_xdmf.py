@@ -5,6 +5,7 @@ The run: the elastic plate impact (solids/), a solid scene, so the index holds s
 (velocity, domain_half_width), the 3-component stress deviator and int fields, over 4 snapshots.
 """
 
+import os
 import shutil
 import subprocess
 import textwrap
@@ -121,7 +122,16 @@ def test_paraview_default_reader_renders_the_particles(run, tmp_path):
         Render(view)
         SaveScreenshot({str(png)!r}, view, ImageResolution=[400, 200])
     """))
-    proc = subprocess.run([PVPYTHON, str(script)], capture_output=True, text=True, timeout=300)
+    command = [PVPYTHON, str(script)]
+    if not os.environ.get("DISPLAY"):
+        # Debian's ParaView renders through X (no OSMesa / EGL build): without a display it
+        # needs a virtual one, with a 24-bit screen (xvfb-run's default 8-bit one has no GLX
+        # visual: "bad X server connection", measured with ParaView 5.11).
+        xvfb = shutil.which("xvfb-run")
+        if xvfb is None:
+            pytest.skip("no DISPLAY and no xvfb-run (package xvfb) for ParaView's X rendering")
+        command = [xvfb, "-a", "-s", "-screen 0 1024x768x24"] + command
+    proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     out = proc.stdout
     n = run.last().particles
