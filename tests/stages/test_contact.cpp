@@ -273,50 +273,15 @@ TEST(Contact, GapCheckKeepsApartBodiesFree) {
   EXPECT_LT(without, 1.0);
 }
 
-/// Two steel cylinders on the axis of an axisymmetric grid (radius 0.25 cm, 8 cells), the left
-/// one at 500 m/s against the right one's flat face at x = 0.5.
-std::string cylinders_on_the_axis() {
-  return std::string(R"([run]
-end_time = 1.0
-[grid]
-geometry = "axisymmetric"
-x_min = 0.0
-x_max = 1.0
-y_min = 0.0
-y_max = 0.5
-cell = 0.03125
-[boundaries]
-y_min = "axis"
-[contact]
-)") + kSteel +
-         R"([[bodies]]
-material = "steel"
-density = "7.85 g/cm3"
-velocity = ["500 m/s", 0]
-[bodies.shape]
-type = "rectangle"
-x_min = 0.2
-x_max = 0.5
-y_min = 0.0
-y_max = 0.25
-[[bodies]]
-material = "steel"
-density = "7.85 g/cm3"
-[bodies.shape]
-type = "rectangle"
-x_min = 0.5
-x_max = 0.8
-y_min = 0.0
-y_max = 0.25
-)";
-}
-
 TEST(Contact, AxisymmetricFaceAcrossTheAxisHasAnAxialNormal) {
   // A torus's mass grows with its radius, so the gradient of the nodes' mass has a radial part
   // that has nothing to do with the interface: one cell off the axis it tilted the normal of
   // this flat face by 45 degrees, and the penetrator of the EFP case ran ahead along the axis.
-  // The normal at the face's nodes below the outer corner must be along x.
-  const auto scene = testing::scene_from_text(cylinders_on_the_axis());
+  // The normal at the face's nodes below the outer corner must be along x. The head-on blocks
+  // as two cylinders of radius 0.25 cm (8 cells) on the axis, meeting at x = 1.
+  const auto scene = testing::scene_from_text(
+      head_on(true), {"grid.geometry=\"axisymmetric\"", "boundaries.y_min=\"axis\"", "grid.y_max=0.5",
+                      "bodies.0.shape.y_max=0.25", "bodies.1.shape.y_max=0.25"});
   Simulation sim(scene);
   seed_particles(sim);
   double worst = 0;
@@ -325,7 +290,7 @@ TEST(Contact, AxisymmetricFaceAcrossTheAxisHasAnAxialNormal) {
     if (stage.name != "resolve_contact") return;
     const Grid& g = s.grid;
     for (int j = 0; j <= 5; ++j) {           // rows y = 0 ... 0.156, the corner at 0.25 is 3 rows away
-      const std::size_t i = g.index(16, j);  // x = 0.5
+      const std::size_t i = g.index(32, j);  // x = 1
       const double nx = g.contact_normal_x[i], ny = g.contact_normal_y[i];
       if (nx == 0.0 && ny == 0.0) continue;
       ++seen;

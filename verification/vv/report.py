@@ -398,12 +398,13 @@ def write_report(results: Path, out: Path, tier: str) -> Path:
     doc.p("Regenerate: scripts/vv run --tier " + tier + " && scripts/vv report --tier " + tier +
           ". Bless a changed baseline after review: scripts/vv bless CASE --tier " + tier + ".")
 
+    summary = _summary_rows(session, cases)  # also the order of the case sections
     doc.h(2, "Summary", "summary")
     doc.p("One row per case (validation against experiment and published results first): what it "
           "checks, its verdict, its tests and gates, and its headline number. The case name links "
           "to its section; every section opens with its results and folds its gates.")
     doc.table(["case", "kind", "what it checks", "verdict", "tests", "gates held", "headline"],
-              _summary_rows(session, cases), status_col=3, link_col=0)
+              summary, status_col=3, link_col=0)
     if failed_gates:
         doc.p("Failed gates:")
         doc.table(["case", "gate", "measured", "", "limit", "what it checks"],
@@ -422,7 +423,7 @@ def write_report(results: Path, out: Path, tier: str) -> Path:
                   link_col=0)
 
     doc.h(2, "Contents", "contents")
-    order = [r[0] for r in _summary_rows(session, cases)]
+    order = [r[0] for r in summary]
     doc.contents([[f"Case: {name}", anchor] for name, anchor in order] +
                  [["Appendix: every gate", "all-gates"], ["Appendix: tests by group", "tests"]])
 
