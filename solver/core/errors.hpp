@@ -4,6 +4,7 @@
 ///
 /// Bad input (scene, command line, restart dump) -> InputError -> exit code 2.
 /// A numerical failure (NaN, negative density, time-step collapse) -> NumericalFailure -> exit 3.
+/// An interrupted run (signal, wall-time limit; not a failure) -> exit 4 (sim/interrupt.hpp).
 
 #include <stdexcept>
 #include <string>
@@ -57,5 +58,7 @@ class NumericalFailure : public std::runtime_error {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitNumericalFailure = 3;
+/// SIGINT/SIGTERM or run.wall_time_limit: a final restartable snapshot was written.
+constexpr int kExitInterrupted = 4;
 
 }  // namespace inchm

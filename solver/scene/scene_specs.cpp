@@ -28,6 +28,10 @@ const BlockSpec& run() {
                 "this many (a time step collapsed from the first step on, e.g. by an absurd speed)",
                 "> 0"),
        integer("max_steps", "100000000", "stop (status ok, reason max_steps) after this many steps", ">= 1"),
+       quantity("wall_time_limit", "\"0 s\"", units::time(),
+                "wall-clock time after which the run stops between steps, writes a restartable snapshot and exits "
+                "with status interrupted (exit 4); 0: no limit [given in s]",
+                ">= 0"),
        quantity("progress_interval", "\"2 s\"", units::time(),
                 "wall-clock seconds between progress lines [given in s]")}};
   return s;

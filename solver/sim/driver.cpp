@@ -1,6 +1,7 @@
 #include "sim/driver.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "monitors/monitor.hpp"
 #include "sim/balance.hpp"
 #include "sim/diagnostics.hpp"
+#include "sim/interrupt.hpp"
 #include "sim/output_folder.hpp"
 #include "sim/restore.hpp"
 #include "sim/simulation.hpp"
@@ -78,9 +80,24 @@ void write_effective_scene(const scene::Scene& scene, const Simulation& sim, con
   io::write_text_atomically(dir / "effective_scene.toml", eff.str());
 }
 
+/// A run empties its output folder's fields/ first: a restart or initial state read from there
+/// would delete its own source (and a restart's history would be lost). Refused, exit 2.
+void refuse_output_over_input(const RunOptions& options) {
+  for (const std::string& input : {options.restart_file, options.initial_state}) {
+    if (input.empty() || !fs::exists(input) || !fs::exists(fs::path(options.out_dir) / "fields")) continue;
+    std::error_code ec;
+    if (fs::equivalent(fs::path(input).parent_path(), fs::path(options.out_dir) / "fields", ec))
+      throw InputError(SourceLocation{"command line", 0, 0},
+                       "--out " + options.out_dir + " is the folder of '" + input +
+                           "': a run starts by clearing its fields/, which would delete the dump it continues from; "
+                           "give the continued run its own --out folder");
+  }
+}
+
 /// Everything summary.json says about a run (README "Output folder").
 struct RunReport {
   std::string status, message;
+  std::string last_snapshot;  ///< relative to the output folder; "" before the first
   double wall = 0;
   long steps_taken = 0;
   Balance balance;
@@ -131,6 +148,8 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
   io::JsonObject j;
   j.add("status", r.status)
       .add("message", r.message)
+      .add("last_snapshot", r.last_snapshot)
+      .add("pid", static_cast<long>(getpid()))
       .add("scene", scene.file)
       .add("revision", INCHM_GIT_REVISION)
       .add("threads", threads)
@@ -171,17 +190,24 @@ class TimeLoop {
 
   /// Runs to the end; `message` says why it stopped.
   void run(std::string& message, Balance& balance);
+  /// Whether the run stopped on a signal or run.wall_time_limit (not at its end).
+  bool interrupted() const { return interrupted_; }
+  /// The last snapshot written (relative to the output folder).
+  const std::string& last_snapshot() const { return last_snapshot_; }
   const std::vector<double>& stage_seconds() const { return stage_seconds_; }
-  std::string snapshot_name() {
+  /// The next snapshot of the series, written now.
+  void snapshot() {
     char buf[32];
     std::snprintf(buf, sizeof buf, "snapshot_%05d", snapshot_count_++);
-    return buf;
+    out_.snapshot(buf, base_);
+    last_snapshot_ = std::string("fields/") + buf + ".h5";
   }
 
  private:
   void take_step(double dt);
   void check_time_step(double dt, double first_dt) const;
   bool monitors_stop(std::string& message);
+  bool interrupt_requested(double elapsed, std::string& message) const;
   void progress(double elapsed) const;
 
   const scene::Scene& scene_;
@@ -193,6 +219,8 @@ class TimeLoop {
   std::vector<double> stage_seconds_;
   std::vector<double> times_;
   int snapshot_count_ = 0;
+  bool interrupted_ = false;
+  std::string last_snapshot_;
 };
 
 void TimeLoop::take_step(double dt) {
@@ -231,6 +259,19 @@ bool TimeLoop::monitors_stop(std::string& message) {
     }
   }
   return stop;
+}
+
+bool TimeLoop::interrupt_requested(double elapsed, std::string& message) const {
+  if (const int signal = interrupt_signal()) {
+    message = std::string("interrupted by ") + signal_name(signal);
+    return true;
+  }
+  const double limit = scene_.run.real("wall_time_limit") * 1e-6;  // [us] -> [s]
+  if (limit > 0 && elapsed >= limit) {
+    message = "interrupted: run.wall_time_limit = " + format_seconds(limit) + " reached";
+    return true;
+  }
+  return false;
 }
 
 void TimeLoop::progress(double elapsed) const {
@@ -280,8 +321,12 @@ void TimeLoop::run(std::string& message, Balance& balance) {
     if ((sim_.step - first_step) % history_every == 0 || at_output || at_end) row();
     if (monitors_stop(message)) break;
     if (at_output && !at_end) {
-      out_.snapshot(snapshot_name(), base_);
+      snapshot();
       ++next_output;
+    }
+    if (interrupt_requested(std::chrono::duration<double>(Clock::now() - wall_start).count(), message)) {
+      interrupted_ = true;
+      break;
     }
     if (!quiet_ && std::chrono::duration<double>(Clock::now() - last_progress).count() * 1e6 >= progress_every) {
       last_progress = Clock::now();
@@ -289,14 +334,16 @@ void TimeLoop::run(std::string& message, Balance& balance) {
     }
   }
   if (sim_.time < end_time - tiny && last_row_step != sim_.step) row();  // stopped early: no last row yet
-  out_.snapshot(snapshot_name(), base_);
+  snapshot();  // the final state; after an interruption, the one to restart from
 }
 
 }  // namespace
 
 int run_scene(const scene::Scene& scene, const RunOptions& options) {
+  const InterruptGuard interrupts;  // SIGINT/SIGTERM from here on: stop between steps, dump, exit 4
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
+  refuse_output_over_input(options);
   Simulation sim(scene, options.processes ? *options.processes : process_registry());
   Baseline base;
   const bool restart = !options.restart_file.empty();
@@ -316,7 +363,9 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
               << " thread(s)\nstep plan:\n"
               << describe(sim.plan);
   const long first_step = sim.step;
-  RunReport report{"running", "", 0.0, 0, Balance{}};
+  // A run killed outright (SIGKILL, power loss) leaves this "running" summary: the pid tells a
+  // reader whether the process is still there.
+  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}};
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
 
   const auto wall_start = Clock::now();
@@ -325,7 +374,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     report.balance = balance(sums.back(), sim.ledger, base);
     out.history_row(sums, report.balance);
   }
-  out.snapshot(loop.snapshot_name(), base);  // snapshot_00000: the state the run starts from
+  loop.snapshot();  // snapshot_00000: the state the run starts from
 
   report.status = "ok";
   report.message = "reached end_time";
@@ -335,6 +384,11 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     if (restart) limit_time_step(sim);
     else prepare_first_step(sim);
     loop.run(report.message, report.balance);
+    if (loop.interrupted()) {
+      report.status = "interrupted";
+      report.message += "; continue with --restart " + (out.dir() / loop.last_snapshot()).string();
+      exit_code = kExitInterrupted;
+    }
   } catch (const NumericalFailure& e) {
     report.status = "failed";
     report.message = std::string("numerical failure: ") + e.what();
@@ -349,6 +403,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     }
   }
   report.wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  report.last_snapshot = loop.last_snapshot();
   report.steps_taken = sim.step - first_step;
   for (auto& m : monitors) {
     m->finish(sim);

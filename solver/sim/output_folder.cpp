@@ -1,6 +1,7 @@
 #include "sim/output_folder.hpp"
 
 #include "inchm_revision.hpp"
+#include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
 #include "sim/simulation.hpp"
 
@@ -57,15 +58,19 @@ OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim) : dir_(di
     fs::remove(dir_ / f);
   for (const auto& e : fs::directory_iterator(dir_ / "fields"))
     if (e.path().extension() == ".h5" || e.path().extension() == ".tmp") fs::remove(e.path());
-  history_.open(dir_ / "history.csv");
-  history_ << "step,time,dt,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,total_energy,energy_imbalance,"
-              "particles";
-  for (const auto& t : sim_.ledger.terms()) history_ << ',' << t.name;
-  history_ << '\n';
+  // Headers whole (tmp + rename), then rows appended one flush each: a run killed at any moment
+  // leaves tables of complete rows (a row is far smaller than the stream's buffer, so each flush
+  // is one write).
+  std::string header =
+      "step,time,dt,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,total_energy,energy_imbalance,particles";
+  for (const auto& t : sim_.ledger.terms()) header += ',' + t.name;
+  io::write_text_atomically(dir_ / "history.csv", header + '\n');
+  io::write_text_atomically(dir_ / "materials.csv",
+                            "step,time,material,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,x_min,x_max,"
+                            "y_min,y_max,particles\n");
+  history_.open(dir_ / "history.csv", std::ios::app);
   history_.precision(17);
-  materials_.open(dir_ / "materials.csv");
-  materials_ << "step,time,material,mass,momentum_x,momentum_y,kinetic_energy,internal_energy,x_min,x_max,y_min,"
-                "y_max,particles\n";
+  materials_.open(dir_ / "materials.csv", std::ios::app);
   materials_.precision(17);
 }
 
