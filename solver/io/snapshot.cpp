@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "io/checksum.hpp"
 
 namespace inchm::io {
 
@@ -67,8 +68,39 @@ class QuietHdf5Errors {
 
 /// Attribute names the writer sets itself; extra numbers/strings must not reuse them.
 const std::set<std::string>& reserved_attribute_names() {
-  static const std::set<std::string> names{"time", "step", "unit_system", "revision"};
+  static const std::set<std::string> names{"time", "step", "unit_system", "revision", "format_version", "checksum"};
   return names;
+}
+
+/// Values of one dataset, borrowed (row-major).
+template <class T>
+struct Values {
+  const T* data;
+  std::size_t size;
+};
+
+/// The checksum of a snapshot's contents: attributes, then real datasets, then integer ones,
+/// each group in name order (the writer and the reader both see them sorted this way).
+std::string contents_checksum(const SnapshotAttributes& a, const std::map<std::string, Values<double>>& reals,
+                              const std::map<std::string, Values<std::int32_t>>& ints) {
+  Checksum c;
+  c.add(a.time);
+  c.add(static_cast<long long>(a.step));
+  c.add(std::string_view(a.unit_system));
+  c.add(std::string_view(a.revision));
+  for (const auto& [name, value] : a.numbers) c.add(std::string_view(name)), c.add(value);
+  for (const auto& [name, value] : a.strings) c.add(std::string_view(name)), c.add(std::string_view(value));
+  for (const auto& [name, v] : reals) {
+    c.add(std::string_view(name));
+    c.add(static_cast<long long>(v.size));
+    for (std::size_t k = 0; k < v.size; ++k) c.add(v.data[k]);
+  }
+  for (const auto& [name, v] : ints) {
+    c.add(std::string_view(name));
+    c.add(static_cast<long long>(v.size));
+    for (std::size_t k = 0; k < v.size; ++k) c.add(v.data[k]);
+  }
+  return c.text();
 }
 
 class SnapshotWriter {
@@ -126,6 +158,13 @@ class SnapshotWriter {
     write_string(file.get(), "revision", attributes.revision);
     for (const auto& [key, value] : attributes.numbers) write_number(file.get(), key, value);
     for (const auto& [key, value] : attributes.strings) write_string(file.get(), key, value);
+    const long long version = kSnapshotFormatVersion;
+    write_scalar(file.get(), "format_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &version);
+    std::map<std::string, Values<double>> reals;
+    std::map<std::string, Values<std::int32_t>> ints;
+    for (const auto& f : fields) reals[f.name] = {f.data, f.count * static_cast<std::size_t>(f.components)};
+    for (const auto& f : int_fields) ints[f.name] = {f.data, f.count};
+    write_string(file.get(), "checksum", contents_checksum(attributes, reals, ints));
 
     for (const auto& f : fields) {
       const auto components = static_cast<hsize_t>(f.components);
@@ -197,8 +236,10 @@ class SnapshotReader {
     if (!file.valid()) fail("cannot open HDF5 snapshot");
 
     Snapshot snapshot;
-    read_attributes(file.get(), snapshot.attributes);
+    std::optional<std::string> checksum;
+    read_attributes(file.get(), snapshot.attributes, checksum);
     read_datasets(file.get(), snapshot);
+    if (checksum) verify(snapshot, *checksum);
     return snapshot;
   }
 
@@ -212,7 +253,19 @@ class SnapshotReader {
     }
   }
 
-  void read_attributes(hid_t file, SnapshotAttributes& out) const {
+  void verify(Snapshot& snapshot, const std::string& stored) const {
+    std::map<std::string, Values<double>> reals;
+    std::map<std::string, Values<std::int32_t>> ints;
+    for (const auto& [name, v] : snapshot.real_fields) reals[name] = {v.data(), v.size()};
+    for (const auto& [name, v] : snapshot.int_fields) ints[name] = {v.data(), v.size()};
+    const std::string computed = contents_checksum(snapshot.attributes, reals, ints);
+    if (computed != stored)
+      fail("checksum mismatch: the file says " + stored + ", its contents give " + computed +
+           " (the file is corrupt or was changed after it was written)");
+    snapshot.attributes.checksum_verified = true;
+  }
+
+  void read_attributes(hid_t file, SnapshotAttributes& out, std::optional<std::string>& checksum) const {
     std::vector<std::string> names;
     if (H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute_name, &names) < 0) {
       fail("cannot list the file attributes");
@@ -237,6 +290,15 @@ class SnapshotReader {
         }
         out.step = static_cast<long>(*number);
         have_step = true;
+      } else if (name == "format_version") {
+        if (!number || *number != std::floor(*number) || *number < 1) fail("attribute 'format_version' is not >= 1");
+        if (*number > kSnapshotFormatVersion)
+          fail("format version " + std::to_string(static_cast<long>(*number)) + " is newer than this binary reads (" +
+               std::to_string(kSnapshotFormatVersion) + ")");
+        out.format_version = static_cast<int>(*number);
+      } else if (name == "checksum") {
+        if (!text) fail("attribute 'checksum' is not a string");
+        checksum = *text;
       } else if (name == "unit_system" || name == "revision") {
         if (!text) fail("attribute '" + name + "' is not a string");
         (name == "unit_system" ? out.unit_system : out.revision) = *text;

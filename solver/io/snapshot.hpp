@@ -31,10 +31,16 @@ struct IntFieldView {
   std::size_t count;
 };
 
+/// The layout version this binary writes (attribute "format_version"). 2: adds the checksum.
+/// Files without the attribute are version 1 (before 2026-12-23) or another program's.
+constexpr int kSnapshotFormatVersion = 2;
+
 /// File-level attributes of a snapshot.
 struct SnapshotAttributes {
   double time = 0;
   long step = 0;
+  int format_version = 1;          ///< as read (the writer always writes kSnapshotFormatVersion)
+  bool checksum_verified = false;  ///< read: the file had a checksum and it matched
   std::string unit_system = "cm-g-us";
   std::string revision;
   std::map<std::string, double> numbers;
@@ -60,8 +66,11 @@ struct Snapshot {
 };
 
 /// Read a snapshot back (restarts, tests). Throws inchm::InputError located at @p file, naming
-/// what is wrong: not an HDF5 file, missing or non-numeric "time"/"step", a dataset of an
-/// unsupported type or rank, or datasets of inconsistent lengths. Root attributes other than the
+/// what is wrong: not an HDF5 file (a truncated one included), missing or non-numeric
+/// "time"/"step", a dataset of an unsupported type or rank, datasets of inconsistent lengths, a
+/// format version newer than this binary's, or a checksum that does not match the contents (a
+/// corrupted file). The checksum (attribute "checksum") covers time, step, every number and
+/// string attribute and every dataset's values, in name order. Root attributes other than the
 /// four standard ones land in `numbers`/`strings`; a missing "unit_system" reads as "" (unknown).
 Snapshot read_snapshot(const std::filesystem::path& file);
 

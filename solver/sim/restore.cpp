@@ -71,6 +71,12 @@ void restore_run_state(Simulation& sim, const io::Snapshot& snap, const DumpRead
 void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
   const io::Snapshot snap = io::read_snapshot(file);
   const DumpReader dump(snap, file, restart);
+  // A restart continues bit for bit only from a dump known to be whole: this binary's snapshots
+  // carry a checksum (format version 2). An initial state may come from another program.
+  if (restart && !snap.attributes.checksum_verified)
+    dump.fail("restart dump has no checksum (format version " + std::to_string(snap.attributes.format_version) +
+              "; this binary writes " + std::to_string(io::kSnapshotFormatVersion) +
+              "): it was not written by inchm since 2026-12-23; start from it with --initial-state instead");
   restore_particles(sim, dump);
   for (const auto& p : sim.processes) p->read_fields(sim, dump);
   sim.particles.resize(sim.particles.size());  // work arrays

@@ -84,10 +84,13 @@ std::string read_error(const fs::path& file) {
   return "";
 }
 
-/// Adds a raw dataset to an existing file, the way another tool (h5py) might.
+/// Adds a raw dataset to an existing file, the way another tool (h5py) might, and drops the
+/// checksum as such a tool must (a changed file that keeps it is refused: see
+/// ChangedValueIsCaughtByTheChecksum).
 void add_dataset(const fs::path& file, const char* name, hid_t type, const void* data, hsize_t count) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(f, 0);
+  if (H5Aexists(f, "checksum") > 0) H5Adelete(f, "checksum");
   const hid_t space = H5Screate_simple(1, &count, nullptr);
   const hid_t set = H5Dcreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   ASSERT_GE(set, 0);
@@ -270,6 +273,65 @@ TEST_F(SnapshotIo, NonHdf5FileIsInputErrorNamingTheFile) {
 
   const std::string missing = read_error(dir_ / "absent.h5");
   EXPECT_NE(missing.find("absent.h5"), std::string::npos) << missing;
+}
+
+TEST_F(SnapshotIo, WriterStampsFormatVersionAndAChecksumTheReaderVerifies) {
+  const fs::path file = dir_ / "stamped.h5";
+  const Sample sample(4);
+  write_snapshot(file, {}, sample.fields(), sample.int_fields());
+  const Snapshot snap = read_snapshot(file);
+  EXPECT_EQ(snap.attributes.format_version, kSnapshotFormatVersion);
+  EXPECT_TRUE(snap.attributes.checksum_verified);
+  EXPECT_EQ(snap.attributes.numbers.count("format_version"), 0u);  // not an extra number
+  EXPECT_EQ(snap.attributes.strings.count("checksum"), 0u);
+}
+
+TEST_F(SnapshotIo, ChangedValueIsCaughtByTheChecksum) {
+  const fs::path file = dir_ / "changed.h5";
+  const Sample sample(5);
+  write_snapshot(file, {}, sample.fields(), sample.int_fields());
+  // One density one ulp up, in place: HDF5 itself sees a valid file.
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t set = H5Dopen2(f, "density", H5P_DEFAULT);
+  std::vector<double> density(5);
+  ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
+  density[3] = std::nextafter(density[3], 10.0);
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
+  H5Dclose(set);
+  H5Fclose(f);
+  const std::string message = read_error(file);
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << message;
+}
+
+TEST_F(SnapshotIo, TruncatedFileIsInputErrorAtEveryLength) {
+  const fs::path file = dir_ / "whole.h5";
+  const Sample sample(2000);
+  write_snapshot(file, {}, sample.fields(), sample.int_fields());
+  const std::string bytes = slurp(file);
+  ASSERT_GT(bytes.size(), 1000u);
+  for (const double fraction : {0.0, 0.001, 0.1, 0.5, 0.9, 0.999}) {
+    const std::size_t keep = static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()));
+    const fs::path cut = dir_ / ("cut_" + std::to_string(keep) + ".h5");
+    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(keep));
+    const std::string message = read_error(cut);
+    EXPECT_NE(message.find(cut.string()), std::string::npos) << keep << " of " << bytes.size() << ": " << message;
+  }
+}
+
+TEST_F(SnapshotIo, NewerFormatVersionIsRefused) {
+  const fs::path file = dir_ / "future.h5";
+  const Sample sample(3);
+  write_snapshot(file, {}, sample.fields(), {});
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t attr = H5Aopen(f, "format_version", H5P_DEFAULT);
+  const long long future = kSnapshotFormatVersion + 1;
+  ASSERT_GE(H5Awrite(attr, H5T_NATIVE_LLONG, &future), 0);
+  H5Aclose(attr);
+  H5Fclose(f);
+  EXPECT_NE(read_error(file).find("newer than this binary reads"), std::string::npos) << read_error(file);
 }
 
 TEST_F(SnapshotIo, MissingTimeIsInputError) {

@@ -152,3 +152,43 @@ def test_sigkill_at_random_moments_leaves_only_complete_files(tmp_path):
                 caught_running += 1
     # Most kill points must land while the run is busy, or the test proves little.
     assert caught_running >= 12, caught_running
+
+
+def _a_dump(tmp_path):
+    out = tmp_path / "run"
+    assert run_inchm(SCENE, out, timeout=60).returncode == 0
+    return out / read_summary(out)["last_snapshot"]
+
+
+@pytest.mark.parametrize("keep", [0.0, 0.01, 0.3, 0.7, 0.99])
+def test_a_truncated_restart_dump_is_bad_input(tmp_path, keep):
+    dump = _a_dump(tmp_path)
+    data = dump.read_bytes()
+    cut = tmp_path / "cut.h5"
+    cut.write_bytes(data[: int(keep * len(data))])
+    proc = run_inchm(SCENE, tmp_path / "again", extra_args=["--restart", str(cut)], timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert str(cut) in proc.stderr
+    assert not (tmp_path / "again" / "summary.json").exists()
+
+
+def test_a_changed_restart_dump_is_refused_by_its_checksum(tmp_path):
+    dump = _a_dump(tmp_path)
+    with h5py.File(dump, "r+") as f:
+        e = f["specific_internal_energy"][()]
+        e[7] = np.nextafter(e[7], np.inf)
+        f["specific_internal_energy"][...] = e
+    proc = run_inchm(SCENE, tmp_path / "again", extra_args=["--restart", str(dump)], timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert "checksum mismatch" in proc.stderr
+
+
+def test_a_dump_without_checksum_restarts_only_as_an_initial_state(tmp_path):
+    dump = _a_dump(tmp_path)
+    with h5py.File(dump, "r+") as f:
+        del f.attrs["checksum"]
+    proc = run_inchm(SCENE, tmp_path / "again", extra_args=["--restart", str(dump)], timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert "no checksum" in proc.stderr and "--initial-state" in proc.stderr
+    proc = run_inchm(SCENE, tmp_path / "initial", extra_args=["--initial-state", str(dump)], timeout=60)
+    assert proc.returncode == 0, proc.stderr
