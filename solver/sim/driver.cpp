@@ -101,6 +101,7 @@ struct RunReport {
   double wall = 0;
   long steps_taken = 0;
   Balance balance;
+  std::vector<std::string> warnings;  ///< said at the start (restart changes, thread count)
 };
 
 io::JsonObject ledger_json(const Ledger& l, const Baseline& base) {
@@ -149,6 +150,7 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
   j.add("status", r.status)
       .add("message", r.message)
       .add("last_snapshot", r.last_snapshot)
+      .add("warnings", r.warnings)
       .add("pid", static_cast<long>(getpid()))
       .add("scene", scene.file)
       .add("revision", INCHM_GIT_REVISION)
@@ -347,7 +349,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   Simulation sim(scene, options.processes ? *options.processes : process_registry());
   Baseline base;
   const bool restart = !options.restart_file.empty();
-  if (restart) restore(sim, options.restart_file, base, true);
+  std::vector<std::string> warnings;
+  if (restart) warnings = restore(sim, options.restart_file, base, true);
   else if (!options.initial_state.empty()) restore(sim, options.initial_state, base, false);
   else seed_particles(sim);
   if (!restart) base = baseline_of(sim);
@@ -365,7 +368,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   const long first_step = sim.step;
   // A run killed outright (SIGKILL, power loss) leaves this "running" summary: the pid tells a
   // reader whether the process is still there.
-  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}};
+  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, warnings};
+  for (const auto& w : warnings) std::cerr << "inchm: warning: " << w << "\n";
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
 
   const auto wall_start = Clock::now();

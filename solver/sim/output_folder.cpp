@@ -1,5 +1,7 @@
 #include "sim/output_folder.hpp"
 
+#include <omp.h>
+
 #include "inchm_revision.hpp"
 #include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
@@ -29,7 +31,7 @@ void core_fields(const ParticleStore& ps, SnapshotFields& out) {
 
 /// Snapshot attributes: the step, every ledger term, the baseline and the pistons (a restart
 /// reads them all back: sim/restore.cpp).
-io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base) {
+io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base, const std::string& scene) {
   io::SnapshotAttributes attr;
   attr.time = sim.time;
   attr.step = sim.step;
@@ -46,13 +48,17 @@ io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base) {
   for (int s = 0; s < 4; ++s) attr.numbers[std::string("piston_offset_") + sides[s]] = sim.piston_offset[s];
   std::string names;
   for (const auto& m : sim.materials) names += (names.empty() ? "" : ",") + m.name;
-  attr.strings = {{"materials", names}, {"geometry", sim.geometry.name()}};
+  // The scene and the thread count it ran under: a restart checks what it changes (M21) and
+  // says when another thread count makes it not bit for bit.
+  attr.strings = {{"materials", names}, {"geometry", sim.geometry.name()}, {"scene", scene}};
+  attr.numbers["threads"] = omp_get_max_threads();
   return attr;
 }
 
 }  // namespace
 
-OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim) : dir_(dir), sim_(sim) {
+OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim)
+    : dir_(dir), sim_(sim), effective_scene_(sim.scene().effective_toml()) {
   fs::create_directories(dir_ / "fields");
   for (const char* f : {"summary.json", "history.csv", "materials.csv", "fields.xdmf", "effective_scene.toml"})
     fs::remove(dir_ / f);
@@ -100,7 +106,7 @@ void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
   core_fields(sim_.particles, fields);
   for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
   const std::string file = stem + ".h5";
-  io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base), fields.reals, fields.ints);
+  io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base, effective_scene_), fields.reals, fields.ints);
   if (stem.rfind("failure", 0) == 0) return;  // a failure dump is not part of the series
   // The Polyvertex connectivity (0..N-1), one small file per particle count the run has had.
   const std::size_t n = sim_.particles.size();

@@ -35,6 +35,7 @@ class OutputFolder {
   const Simulation& sim_;
   std::ofstream history_, materials_;
   std::vector<io::XdmfEntry> xdmf_;
+  std::string effective_scene_;  ///< stored in every snapshot: a restart checks what it changes
 };
 
 }  // namespace inchm

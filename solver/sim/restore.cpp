@@ -1,9 +1,12 @@
 #include "sim/restore.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 
 #include "io/snapshot.hpp"
 #include "processes/process.hpp"
+#include "sim/restart_policy.hpp"
 #include "sim/simulation.hpp"
 
 namespace inchm {
@@ -68,7 +71,35 @@ void restore_run_state(Simulation& sim, const io::Snapshot& snap, const DumpRead
 
 }  // namespace
 
-void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
+/// M21: what the restart's scene changes against the dump's, and the thread count.
+std::vector<std::string> restart_notes(const Simulation& sim, const io::Snapshot& snap, const DumpReader& dump,
+                                       const std::string& file) {
+  const auto scene = snap.attributes.strings.find("scene");
+  if (scene == snap.attributes.strings.end()) dump.fail("restart dump lacks attribute 'scene' (its effective scene)");
+  std::vector<std::string> notes = check_restart_changes(scene->second, sim.scene().effective_toml(), file);
+  for (auto& n : notes) n = "restart changes " + n;
+  const auto threads = snap.attributes.numbers.find("threads");
+  if (threads != snap.attributes.numbers.end() && static_cast<int>(threads->second) != omp_get_max_threads())
+    notes.push_back("restart with " + std::to_string(omp_get_max_threads()) + " thread(s), the dump was written with " +
+                    std::to_string(static_cast<int>(threads->second)) +
+                    ": the continuation is not bit for bit the run it continues (sums are split differently)");
+  return notes;
+}
+
+/// After a grid change on restart every particle must still lie inside the grid.
+void check_inside_grid(const Simulation& sim, const DumpReader& dump) {
+  const auto& s = sim.scene();
+  const auto& ps = sim.particles;
+  std::size_t outside = 0;
+  for (std::size_t p = 0; p < ps.size(); ++p)
+    if (!(ps.x[p] >= s.x_min && ps.x[p] <= s.x_max && ps.y[p] >= s.y_min && ps.y[p] <= s.y_max)) ++outside;
+  if (outside)
+    dump.fail(std::to_string(outside) + " of " + std::to_string(ps.size()) +
+              " particles of the dump lie outside this scene's grid (x " + std::to_string(s.x_min) + " .. " +
+              std::to_string(s.x_max) + ", y " + std::to_string(s.y_min) + " .. " + std::to_string(s.y_max) + " cm)");
+}
+
+std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
   const io::Snapshot snap = io::read_snapshot(file);
   const DumpReader dump(snap, file, restart);
   // A restart continues bit for bit only from a dump known to be whole: this binary's snapshots
@@ -77,13 +108,17 @@ void restore(Simulation& sim, const std::string& file, Baseline& base, bool rest
     dump.fail("restart dump has no checksum (format version " + std::to_string(snap.attributes.format_version) +
               "; this binary writes " + std::to_string(io::kSnapshotFormatVersion) +
               "): it was not written by inchm since 2026-12-23; start from it with --initial-state instead");
+  std::vector<std::string> notes;
+  if (restart) notes = restart_notes(sim, snap, dump, file);
   restore_particles(sim, dump);
+  check_inside_grid(sim, dump);
   for (const auto& p : sim.processes) p->read_fields(sim, dump);
   sim.particles.resize(sim.particles.size());  // work arrays
   sim.time = snap.attributes.time;
   sim.index_materials();
   sim.evaluate_eos();
   if (restart) restore_run_state(sim, snap, dump, base);
+  return notes;
 }
 
 }  // namespace inchm

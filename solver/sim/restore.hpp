@@ -5,6 +5,7 @@
 /// another program).
 
 #include <string>
+#include <vector>
 
 #include "sim/balance.hpp"
 
@@ -13,8 +14,10 @@ namespace inchm {
 class Simulation;
 
 /// Read the particles (and each process's datasets) from `file`; with `restart` also the step,
-/// every ledger term, the baseline and the pistons. InputError naming the file and what is
-/// missing or wrong.
-void restore(Simulation& sim, const std::string& file, Baseline& base, bool restart);
+/// every ledger term, the baseline and the pistons, after checking what the scene changed
+/// (restart_policy.hpp). InputError naming the file and what is missing, wrong or may not
+/// change. Returns notes for the log: each allowed change, and a thread count other than the
+/// dump's (the continuation is then not bit for bit).
+std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart);
 
 }  // namespace inchm

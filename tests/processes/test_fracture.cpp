@@ -382,7 +382,8 @@ TEST(Fracture, RestartsBitForBitAndNeedsItsDatasets) {
   for (const auto& [name, values] : a.real_fields) EXPECT_EQ(values, b.real_fields.at(name)) << name;
   for (const auto& [key, value] : a.attributes.numbers) EXPECT_EQ(value, b.attributes.numbers.at(key)) << key;
 
-  // A dump of the scene without fracture cannot restart it: the message names the dataset.
+  // A dump of the scene without fracture cannot restart it: switching fracture on is a change of
+  // a material that a restart refuses (sim/restart_policy.hpp), naming the key.
   std::string without = spall_box(kStrength);
   without.erase(without.find("[materials.fracture]"), std::string("[materials.fracture]\ntype = \"pressure_cutoff\"\n"
                                                                   "spall_pressure = \"-1 GPa\"\n")
@@ -395,7 +396,8 @@ TEST(Fracture, RestartsBitForBitAndNeedsItsDatasets) {
     run_scene(scene, resumed);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("damage"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".fracture.type: (absent) -> "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("may not change on a restart"), std::string::npos) << e.what();
   }
   fs::remove_all(base);
 }

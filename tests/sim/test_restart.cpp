@@ -47,9 +47,10 @@ TEST(Restart, RejectsADumpWithoutTheLedger) {
   fs::create_directories(dir);
   const std::vector<double> pos{0.5, 0.25};
   const std::vector<double> one{1.0};
-  io::SnapshotAttributes attr;
-  io::write_snapshot(dir / "bad.h5", attr, {{"position", pos.data(), 1, 2, "cm"}}, {});
   const auto scene = testing::scene_from_text(testing::colliding_box_scene("planar"));
+  io::SnapshotAttributes attr;
+  attr.strings["scene"] = scene.effective_toml();  // the same scene: only the missing data are wrong
+  io::write_snapshot(dir / "bad.h5", attr, {{"position", pos.data(), 1, 2, "cm"}}, {});
   RunOptions o;
   o.out_dir = (dir / "out").string();
   o.quiet = true;

@@ -207,7 +207,8 @@ TEST(Contact, RestartContinuesBitForBit) {
   for (const auto& [name, values] : a.real_fields) EXPECT_EQ(values, b.real_fields.at(name)) << name;
   EXPECT_EQ(a.attributes.numbers.at("ledger_contact_heat"), b.attributes.numbers.at("ledger_contact_heat"));
 
-  // A dump of the same bodies without contact has no velocity field: refused.
+  // A dump of the same bodies without contact: switching contact on is refused (the restart
+  // policy names the contact's keys; the dump would also lack the velocity field).
   RunOptions plain = straight;
   plain.out_dir = (base / "plain").string();
   ASSERT_EQ(run_scene(testing::scene_from_text(head_on(false)), plain), 0);
@@ -218,7 +219,7 @@ TEST(Contact, RestartContinuesBitForBit) {
     run_scene(scene, bad);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("velocity_field"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("contact.fields: (absent) -> "), std::string::npos) << e.what();
   }
   fs::remove_all(base);
 }

@@ -109,7 +109,8 @@ TEST(SolidRestart, ContinuesBitForBitWithDeviatorPlasticStrainAndFriction) {
 }
 
 TEST(SolidRestart, RejectsADumpWithoutTheDeviator) {
-  // A gas run's dump has no stress deviator: restarting a solid scene from it is an input error.
+  // A gas run's dump has no stress deviator: restarting a solid scene from it is an input error,
+  // refused by the restart policy (a material's model changed) before the datasets are read.
   const fs::path base = fs::temp_directory_path() / ("inchm_solid_restart_bad_" + std::to_string(::getpid()));
   fs::remove_all(base);
   std::string gas = testing::colliding_box_scene("planar");
@@ -129,7 +130,7 @@ TEST(SolidRestart, RejectsADumpWithoutTheDeviator) {
     run_scene(testing::scene_from_text(solid), r);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("stress_deviator"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".strength.type: (absent) -> "), std::string::npos) << e.what();
   }
   fs::remove_all(base);
 }

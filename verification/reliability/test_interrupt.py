@@ -192,3 +192,43 @@ def test_a_dump_without_checksum_restarts_only_as_an_initial_state(tmp_path):
     assert "no checksum" in proc.stderr and "--initial-state" in proc.stderr
     proc = run_inchm(SCENE, tmp_path / "initial", extra_args=["--initial-state", str(dump)], timeout=60)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_a_restart_on_a_finer_grid_runs_and_says_what_changed(tmp_path):
+    """M21: the particles carry all state, so the grid cell may change on a restart (no remap)."""
+    dump = _a_dump(tmp_path)
+    out = tmp_path / "finer"
+    proc = run_inchm(SCENE, out, sets=["grid.cell=0.00390625", "run.end_time=0.3"],
+                     extra_args=["--restart", str(dump)], timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    warnings = read_summary(out)["warnings"]
+    assert any(w.startswith("restart changes grid.cell: 0.0078125 -> 0.00390625") for w in warnings), warnings
+    assert any(w.startswith("restart changes run.end_time") for w in warnings), warnings
+    assert read_summary(out)["time"] == pytest.approx(0.3)
+
+
+def test_a_restart_that_changes_the_problem_is_refused(tmp_path):
+    dump = _a_dump(tmp_path)
+    proc = run_inchm(SCENE, tmp_path / "other", sets=["materials.0.eos.gamma=1.6667", "boundaries.x_max=outflow"],
+                     extra_args=["--restart", str(dump)], timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert "materials[0].eos.gamma: 1.3999999999999999 -> 1.6667" in proc.stderr
+    assert "boundaries.x_max" in proc.stderr
+    assert not (tmp_path / "other" / "summary.json").exists()
+
+
+def test_a_restart_with_another_thread_count_says_it_is_not_bit_for_bit(tmp_path):
+    dump = _a_dump(tmp_path)
+    proc = run_inchm(SCENE, tmp_path / "two", threads=2, quiet=False, extra_args=["--restart", str(dump)],
+                     timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "restart with 2 thread(s), the dump was written with 1" in proc.stderr
+    assert any("not bit for bit" in w for w in read_summary(tmp_path / "two")["warnings"])
+
+
+def test_a_restart_grid_that_leaves_particles_outside_is_refused(tmp_path):
+    dump = _a_dump(tmp_path)
+    proc = run_inchm(SCENE, tmp_path / "small", sets=["grid.x_max=0.25"], extra_args=["--restart", str(dump)],
+                     timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert "lie outside this scene's grid" in proc.stderr
