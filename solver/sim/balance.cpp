@@ -28,11 +28,13 @@ Baseline baseline_of(const Simulation& sim) {
   return b;
 }
 
-Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& base) {
+Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& base, bool axisymmetric) {
   Balance out;
   out.mass_error_rel = balance_residual(now.mass, base.mass, l, Budget::Mass) / base.mass;
-  out.momentum_error = std::hypot(balance_residual(now.momentum_x, base.momentum_x, l, Budget::MomentumX),
-                                  balance_residual(now.momentum_y, base.momentum_y, l, Budget::MomentumY));
+  out.momentum_residual_x = balance_residual(now.momentum_x, base.momentum_x, l, Budget::MomentumX);
+  out.momentum_residual_y = balance_residual(now.momentum_y, base.momentum_y, l, Budget::MomentumY);
+  out.momentum_error =
+      axisymmetric ? std::abs(out.momentum_residual_x) : std::hypot(out.momentum_residual_x, out.momentum_residual_y);
   double expected = base.energy;
   const auto& terms = l.terms();
   for (std::size_t k = 0; k < terms.size(); ++k)

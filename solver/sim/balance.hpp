@@ -21,9 +21,13 @@ struct Baseline {
 Baseline baseline_of(const Simulation& sim);
 
 struct Balance {
-  double mass_error_rel = 0;    ///< (M + mass carried out - M0) / M0
-  double momentum_error = 0;    ///< |P + carried out - P0 - brought in| [g cm/us]
-  double energy_error_rel = 0;  ///< energy_imbalance / max(|E0|, |E|)
+  double mass_error_rel = 0;  ///< (M + mass carried out - M0) / M0
+  /// |P + carried out - P0 - brought in| [g cm/us]: both components in planar geometry, the
+  /// axial (x) one alone in axisymmetric geometry, where the radial sum of m v_y changes
+  /// physically (hoop stress: the tori's pressure and stress push outward), so it is no balance.
+  double momentum_error = 0;
+  double momentum_residual_x = 0, momentum_residual_y = 0;  ///< the signed residuals [g cm/us]
+  double energy_error_rel = 0;                              ///< energy_imbalance / max(|E0|, |E|)
   double energy_imbalance = 0;  ///< E - (E0 + sum of the Energy terms with their signs) [g cm^2/us^2]
 };
 
@@ -32,6 +36,6 @@ struct Balance {
 double balance_residual(double now, double initial, const Ledger& ledger, Budget budget);
 
 /// The balances: each Budget's terms with their signs, in declaration order.
-Balance balance(const ConservedSums& now, const Ledger& ledger, const Baseline& base);
+Balance balance(const ConservedSums& now, const Ledger& ledger, const Baseline& base, bool axisymmetric);
 
 }  // namespace inchm

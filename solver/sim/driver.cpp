@@ -80,6 +80,17 @@ void write_effective_scene(const scene::Scene& scene, const Simulation& sim, con
   io::write_text_atomically(dir / "effective_scene.toml", eff.str());
 }
 
+/// The energy floor in the final line when it acted: a run that needed it thousands of times
+/// is not the clean run its energy error suggests (the floor's energy is in the ledger).
+std::string floor_note(const Ledger& l, const Baseline& base) {
+  const double count = l["energy_floor_count"];
+  if (count == 0) return "";
+  std::ostringstream os;
+  os << ", energy floor acted " << static_cast<long>(count) << " time(s) adding " << l["energy_floor_added"]
+     << " g cm^2/us^2 (" << l["energy_floor_added"] / std::max(std::abs(base.energy), 1e-300) << " of E0)";
+  return os.str();
+}
+
 /// A run empties its output folder's fields/ first: a restart or initial state read from there
 /// would delete its own source (and a restart's history would be lost). Refused, exit 2.
 void refuse_output_over_input(const RunOptions& options) {
@@ -164,6 +175,11 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
       .add("peak_memory_bytes", peak_memory_bytes())
       .add("mass_error_rel", r.balance.mass_error_rel)
       .add("momentum_error", r.balance.momentum_error)
+      .add("momentum_error_components", sim.geometry.axisymmetric() ? "x (axial; the radial residual changes "
+                                                                      "physically through hoop stress)"
+                                                                    : "x, y")
+      .add("momentum_residual_x", r.balance.momentum_residual_x)
+      .add("momentum_residual_y", r.balance.momentum_residual_y)
       .add("momentum_scale", base.momentum_scale)
       .add("energy_error_rel", r.balance.energy_error_rel)
       .add("ledger", ledger_json(sim.ledger, base))
@@ -300,7 +316,7 @@ void TimeLoop::run(std::string& message, Balance& balance) {
   long last_row_step = sim_.step;
   auto row = [&] {
     const auto sums = sums_of(sim_);
-    balance = inchm::balance(sums.back(), sim_.ledger, base_);
+    balance = inchm::balance(sums.back(), sim_.ledger, base_, sim_.geometry.axisymmetric());
     out_.history_row(sums, balance);
     last_row_step = sim_.step;
   };
@@ -375,7 +391,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto wall_start = Clock::now();
   {
     const auto sums = sums_of(sim);
-    report.balance = balance(sums.back(), sim.ledger, base);
+    report.balance = balance(sums.back(), sim.ledger, base, sim.geometry.axisymmetric());
     out.history_row(sums, report.balance);
   }
   loop.snapshot();  // snapshot_00000: the state the run starts from
@@ -416,8 +432,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
   if (!options.quiet)
     std::cerr << "inchm: " << report.status << " (" << report.message << "), " << report.steps_taken << " steps in "
-              << format_seconds(report.wall) << ", energy error " << report.balance.energy_error_rel << ", output in "
-              << out.dir().string() << "\n";
+              << format_seconds(report.wall) << ", energy error " << report.balance.energy_error_rel
+              << floor_note(sim.ledger, base) << ", output in " << out.dir().string() << "\n";
   return exit_code;
 }
 

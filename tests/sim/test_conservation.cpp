@@ -181,3 +181,26 @@ TEST(Determinism, SameInputSameThreadsSameBits) {
 
 }  // namespace
 }  // namespace inchm
+
+namespace inchm {
+namespace {
+
+TEST(Balance, AxisymmetricMomentumErrorIsTheAxialResidualAlone) {
+  // Hoop stress changes the radial sum of m v_y physically: the error must not count it there.
+  Ledger l;
+  for (const auto& t : core_ledger_terms()) l.add(t);
+  Baseline base{1.0, 2.0, 3.0, 10.0, 1.0};
+  ConservedSums now;
+  now.mass = 1.0;
+  now.momentum_x = 2.0 + 3e-13;
+  now.momentum_y = 3.5;
+  const Balance planar = balance(now, l, base, false);
+  const Balance axi = balance(now, l, base, true);
+  EXPECT_DOUBLE_EQ(axi.momentum_error, 3e-13 + 2.0 - 2.0);
+  EXPECT_NEAR(planar.momentum_error, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(axi.momentum_residual_y, 0.5);
+  EXPECT_EQ(axi.momentum_residual_x, planar.momentum_residual_x);
+}
+
+}  // namespace
+}  // namespace inchm

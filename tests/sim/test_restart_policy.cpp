@@ -56,8 +56,8 @@ TEST(RestartPolicy, AMaterialConstantIsRefusedWithItsReasonAndTheFile) {
 }
 
 TEST(RestartPolicy, EveryRefusedChangeIsListedNotOnlyTheFirst) {
-  const std::string next = with(with(kDumped, "rho0 = 8.0", "rho0 = 8.5"), "geometry = \"planar\"",
-                                "geometry = \"axisymmetric\"");
+  const std::string next =
+      with(with(kDumped, "rho0 = 8.0", "rho0 = 8.5"), "geometry = \"planar\"", "geometry = \"axisymmetric\"");
   const std::string message = refusal(next);
   EXPECT_NE(message.find("materials[0].eos.rho0"), std::string::npos) << message;
   EXPECT_NE(message.find("grid.geometry"), std::string::npos) << message;

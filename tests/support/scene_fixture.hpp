@@ -60,7 +60,8 @@ struct ForceImpulse {
 
 /// The driver's balances (sim/balance.hpp) of the present state against `base`.
 inline Balance balance_now(const Simulation& sim, const Baseline& base) {
-  return balance(conserved_sums(sim.particles, static_cast<int>(sim.materials.size())).back(), sim.ledger, base);
+  return balance(conserved_sums(sim.particles, static_cast<int>(sim.materials.size())).back(), sim.ledger, base,
+                 sim.geometry.axisymmetric());
 }
 
 /// A closed box of walls with a dense moving disc in a light gas (the collision exercises
