@@ -11,6 +11,7 @@
 #include "inchm_revision.hpp"
 #include "scene/scene.hpp"
 #include "sim/driver.hpp"
+#include "sim/events.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
@@ -96,6 +97,7 @@ int main(int argc, char** argv) {
     if (c.command == "check") {
       inchm::Simulation sim(scene);
       inchm::seed_particles(sim);
+      (void)inchm::scene_events(sim);  // [[events]] naming keys or processes this scene lacks
       std::string processes;
       for (const auto& name : sim.process_names) processes += " " + name;
       std::cout << scene.effective_toml() << "\n# particles: " << sim.particles.size()

@@ -79,6 +79,10 @@ class Process {
   virtual void write_fields(const Simulation&, SnapshotFields&) const {}
   /// Its datasets read back from a dump.
   virtual void read_fields(Simulation&, const DumpReader&) const {}
+  /// Whether its stages may be skipped between steps ([[events]] action "off") and resumed,
+  /// leaving a consistent state: true only for a process that adds to what other stages compute
+  /// (a force, a smoothing) and replaces no core stage.
+  virtual bool can_pause() const { return false; }
 };
 
 /// A process as the registry knows it.

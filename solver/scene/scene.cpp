@@ -259,13 +259,13 @@ toml::table parse_scene_file(const std::string& file, const std::vector<std::str
 /// Every top-level key must name a block.
 void reject_unknown_blocks(const toml::table& root, const std::string& file) {
   const std::vector<std::string> known{"run",       "grid",   "numerics",   "viscosity", "boundaries", "output",
-                                       "materials", "bodies", "body_force", "monitors",  "contact"};
+                                       "materials", "bodies", "body_force", "monitors",  "contact",    "events"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
       throw InputError(where_of(node, file),
                        "unknown block '" + std::string(key.str()) +
                            "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
-                           "bodies, body_force, monitors, contact)");
+                           "bodies, body_force, monitors, contact, events)");
   }
 }
 
@@ -503,6 +503,21 @@ void read_monitors(Scene& s, const toml::table& root) {
   }
 }
 
+/// The optional [[events]] (the interrupt table): each table read and checked on its own; what an
+/// event may name (keys, processes) is checked when the run is built (sim/events.cpp).
+void read_events(Scene& s, const toml::table& root) {
+  const toml::node* events = root.get("events");
+  if (!events) return;
+  if (!events->is_array_of_tables())
+    throw InputError(where_of(*events, s.file), "'events' must be an array of tables [[events]]");
+  const auto& arr = *events->as_array();
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    Block b = read_block(*arr.get(k)->as_table(), specs::event(), s.file, "events." + std::to_string(k));
+    if (b.was_given("time") == b.was_given("step")) b.fail("action", "an event needs exactly one of 'time' and 'step'");
+    s.event_blocks.push_back(std::move(b));
+  }
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
@@ -520,6 +535,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   read_contact(s, root);
   check_node_memory(s);
   read_monitors(s, root);
+  read_events(s, root);
   return s;
 }
 
@@ -533,6 +549,7 @@ std::string Scene::effective_toml() const {
   if (!body_force_type.empty()) os << "\n[body_force]\n" << body_force.to_toml();
   if (contact) os << "\n[contact]\n" << contact->to_toml();
   for (const auto& m : monitor_blocks) os << "\n[[monitors]]\n" << m.to_toml();
+  for (const auto& e : event_blocks) os << "\n[[events]]\n" << e.to_toml();
   for (std::size_t k = 0; k < material_blocks.size(); ++k) {
     os << "\n[[materials]]\n" << material_blocks[k].to_toml();
     os << "[materials.eos]\n" << eos_blocks[k].to_toml();
@@ -579,6 +596,8 @@ std::string scene_reference_markdown() {
   os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they "
         "touch).\n\n";
   os << block_reference_markdown(specs::contact());
+  os << "\n## Events\n\nOptional `[[events]]` tables: what the run does at given times or steps.\n\n";
+  os << block_reference_markdown(specs::event());
   return os.str();
 }
 

@@ -81,6 +81,7 @@ struct Scene {
   Block body_force;                   ///< [body_force], when body_force_type is not empty
   std::string body_force_type;        ///< "gravity" | "manufactured_wave" | "" (none)
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
+  std::vector<Block> event_blocks;    ///< [[events]]: the interrupt table (sim/events.hpp)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::vector<std::string> overrides;
 

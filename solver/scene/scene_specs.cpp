@@ -209,6 +209,26 @@ const BlockSpec& manufactured_wave() {
   return s;
 }
 
+const BlockSpec& event() {
+  static const BlockSpec s{
+      "events",
+      "The interrupt table (M19): [[events]] tables, each acting once when the run reaches its time or step "
+      "(the time loop lands on event times exactly). Events at or before a restart's time that change the run "
+      "(set, off, on) are applied again at the restart's start; the others are not repeated.",
+      {quantity("time", "\"0 us\"", units::time(), "simulated time at which it acts (give time or step)", ">= 0"),
+       integer("step", "0", "step after which it acts (give time or step)", ">= 0"),
+       choice("action", "", {"output", "restart_dump", "stop", "set", "off", "on"},
+              "output: a snapshot in the series; restart_dump: fields/restart_STEP.h5 (outside the series); stop: "
+              "end the run (status ok); set: give a counting parameter (key) a new value; off / on: pause or "
+              "resume a process (process)"),
+       text("key", "\"\"",
+            "set: run.cfl | run.max_volume_change | viscosity.linear | viscosity.quadratic | numerics.flip | "
+            "numerics.flip_in_shocks | numerics.shock_share"),
+       quantity("value", "0", units::dimensionless(), "set: the new value (checked against the key's range)"),
+       text("process", "\"\"", "off / on: a process that can pause (body_force, shock_smoothing)")}};
+  return s;
+}
+
 const BlockSpec& contact() {
   static const BlockSpec s{
       "contact",

@@ -20,5 +20,6 @@ const BlockSpec& polygon();
 const BlockSpec& gravity();
 const BlockSpec& manufactured_wave();
 const BlockSpec& contact();
+const BlockSpec& event();
 
 }  // namespace inchm::scene::specs

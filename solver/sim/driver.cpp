@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include "monitors/monitor.hpp"
 #include "sim/balance.hpp"
 #include "sim/diagnostics.hpp"
+#include "sim/events.hpp"
 #include "sim/interrupt.hpp"
 #include "sim/output_folder.hpp"
 #include "sim/restore.hpp"
@@ -113,6 +115,7 @@ struct RunReport {
   long steps_taken = 0;
   Balance balance;
   std::vector<std::string> warnings;  ///< said at the start (restart changes, thread count)
+  std::vector<std::string> events;    ///< what the [[events]] did
 };
 
 io::JsonObject ledger_json(const Ledger& l, const Baseline& base) {
@@ -162,6 +165,7 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
       .add("message", r.message)
       .add("last_snapshot", r.last_snapshot)
       .add("warnings", r.warnings)
+      .add("events", r.events)
       .add("pid", static_cast<long>(getpid()))
       .add("scene", scene.file)
       .add("revision", INCHM_GIT_REVISION)
@@ -204,7 +208,16 @@ class TimeLoop {
         base_(base),
         quiet_(quiet),
         stage_seconds_(sim.plan.size(), 0.0),
-        times_(output_times(scene, sim.time)) {}
+        times_(output_times(scene, sim.time)),
+        outputs_(times_),
+        events_(scene_events(sim)),
+        done_(events_.size(), false) {
+    // The loop lands on event times exactly, as on output times.
+    for (const auto& e : events_)
+      if (!e.by_step && e.time > sim.time && e.time < scene.run.real("end_time")) times_.push_back(e.time);
+    std::sort(times_.begin(), times_.end());
+    times_.erase(std::unique(times_.begin(), times_.end()), times_.end());
+  }
 
   /// Runs to the end; `message` says why it stopped.
   void run(std::string& message, Balance& balance);
@@ -212,6 +225,8 @@ class TimeLoop {
   bool interrupted() const { return interrupted_; }
   /// The last snapshot written (relative to the output folder).
   const std::string& last_snapshot() const { return last_snapshot_; }
+  /// What the events did, one line each (summary.json "events").
+  const std::vector<std::string>& event_log() const { return event_log_; }
   const std::vector<double>& stage_seconds() const { return stage_seconds_; }
   /// The next snapshot of the series, written now.
   void snapshot() {
@@ -219,13 +234,19 @@ class TimeLoop {
     std::snprintf(buf, sizeof buf, "snapshot_%05d", snapshot_count_++);
     out_.snapshot(buf, base_);
     last_snapshot_ = std::string("fields/") + buf + ".h5";
+    last_snapshot_step_ = sim_.step;
   }
+  /// Events already due when the loop starts (a restart, or time 0): those that change the run
+  /// are applied; the others belong to the part already run.
+  void apply_due_changes();
 
  private:
   void take_step(double dt);
   void check_time_step(double dt, double first_dt) const;
   bool monitors_stop(std::string& message);
   bool interrupt_requested(double elapsed, std::string& message) const;
+  /// The events that fell due in the last step; true when one stops the run.
+  bool run_events(std::string& message);
   void progress(double elapsed) const;
 
   const scene::Scene& scene_;
@@ -235,15 +256,22 @@ class TimeLoop {
   const Baseline& base_;
   bool quiet_;
   std::vector<double> stage_seconds_;
-  std::vector<double> times_;
+  std::vector<double> times_;    ///< where steps land exactly: output and event times, sorted
+  std::vector<double> outputs_;  ///< the output times among them
   int snapshot_count_ = 0;
   bool interrupted_ = false;
   std::string last_snapshot_;
+  long last_snapshot_step_ = -1;
+  std::vector<Event> events_;
+  std::vector<bool> done_;
+  std::vector<std::string> event_log_;
 };
 
 void TimeLoop::take_step(double dt) {
   sim_.dt = dt;
+  const auto& paused = sim_.paused_processes;
   for (std::size_t k = 0; k < sim_.plan.size(); ++k) {
+    if (!paused.empty() && std::find(paused.begin(), paused.end(), sim_.plan[k].owner) != paused.end()) continue;
     const double t0 = omp_get_wtime();
     sim_.plan[k].run(sim_);
     stage_seconds_[k] += omp_get_wtime() - t0;
@@ -276,6 +304,49 @@ bool TimeLoop::monitors_stop(std::string& message) {
       message = "stopped by " + why;
     }
   }
+  return stop;
+}
+
+void TimeLoop::apply_due_changes() {
+  bool changed = false;
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    if (!is_due(events_[k], sim_)) continue;
+    done_[k] = true;
+    if (!events_[k].changes_the_run()) continue;
+    apply_change(sim_, events_[k]);
+    changed = true;
+    event_log_.push_back("at the start (t = " + std::to_string(sim_.time) + " us): " + events_[k].describe());
+  }
+  if (changed) limit_time_step(sim_);  // a new CFL or viscosity acts from the first step
+}
+
+bool TimeLoop::run_events(std::string& message) {
+  bool stop = false, changed = false;
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    if (done_[k] || !is_due(events_[k], sim_)) continue;
+    done_[k] = true;
+    const Event& e = events_[k];
+    std::ostringstream line;
+    line << "step " << sim_.step << ", t = " << sim_.time << " us: " << e.describe();
+    switch (e.action) {
+      case Event::Action::Output:
+        if (last_snapshot_step_ != sim_.step) snapshot();
+        break;
+      case Event::Action::RestartDump:
+        out_.snapshot("restart_" + std::to_string(sim_.step), base_);
+        line << " -> fields/restart_" << sim_.step << ".h5";
+        break;
+      case Event::Action::Stop:
+        if (!stop) message = "stopped by event: " + e.describe();
+        stop = true;
+        break;
+      default:
+        apply_change(sim_, e);
+        changed = true;
+    }
+    event_log_.push_back(line.str());
+  }
+  if (changed) limit_time_step(sim_);  // the next step already uses the new value
   return stop;
 }
 
@@ -314,6 +385,7 @@ void TimeLoop::run(std::string& message, Balance& balance) {
   const double tiny = 1e-12 * end_time;
   std::size_t next_output = 0;
   long last_row_step = sim_.step;
+  apply_due_changes();
   auto row = [&] {
     const auto sums = sums_of(sim_);
     balance = inchm::balance(sums.back(), sim_.ledger, base_, sim_.geometry.axisymmetric());
@@ -334,14 +406,14 @@ void TimeLoop::run(std::string& message, Balance& balance) {
     sim_.time = (std::abs(sim_.time + dt - target) <= tiny) ? target : sim_.time + dt;
     ++sim_.step;
 
-    const bool at_output = next_output < times_.size() && sim_.time >= times_[next_output] - tiny;
+    const bool landed = next_output < times_.size() && sim_.time >= times_[next_output] - tiny;
+    const bool at_output = landed && std::binary_search(outputs_.begin(), outputs_.end(), times_[next_output]);
     const bool at_end = sim_.time >= end_time - tiny;
     if ((sim_.step - first_step) % history_every == 0 || at_output || at_end) row();
     if (monitors_stop(message)) break;
-    if (at_output && !at_end) {
-      snapshot();
-      ++next_output;
-    }
+    if (at_output && !at_end) snapshot();
+    if (landed && !at_end) ++next_output;
+    if (!events_.empty() && run_events(message)) break;
     if (interrupt_requested(std::chrono::duration<double>(Clock::now() - wall_start).count(), message)) {
       interrupted_ = true;
       break;
@@ -371,6 +443,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   else seed_particles(sim);
   if (!restart) base = baseline_of(sim);
   // Monitors measure from the state this run starts from (a restart starts them afresh).
+  (void)scene_events(sim);  // [[events]] checked against the simulation before anything is written
   auto monitors = make_monitors(scene, sim);
   for (auto& m : monitors) m->start(sim);
 
@@ -424,6 +497,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   }
   report.wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   report.last_snapshot = loop.last_snapshot();
+  report.events = loop.event_log();
   report.steps_taken = sim.step - first_step;
   for (auto& m : monitors) {
     m->finish(sim);

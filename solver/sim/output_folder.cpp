@@ -107,7 +107,8 @@ void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
   for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
   const std::string file = stem + ".h5";
   io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base, effective_scene_), fields.reals, fields.ints);
-  if (stem.rfind("failure", 0) == 0) return;  // a failure dump is not part of the series
+  // A failure dump and an event's restart dump are not part of the series.
+  if (stem.rfind("failure", 0) == 0 || stem.rfind("restart", 0) == 0) return;
   // The Polyvertex connectivity (0..N-1), one small file per particle count the run has had.
   const std::size_t n = sim_.particles.size();
   const std::string vertices = "fields/polyvertex_" + std::to_string(n) + ".h5";

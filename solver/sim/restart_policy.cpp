@@ -28,6 +28,7 @@ constexpr std::array kRules{
     Declared{"viscosity.*", true, "a numerical choice"},
     Declared{"output.*", true, "what is written"},
     Declared{"monitors.*", true, "measurements; monitors start afresh on a restart"},
+    Declared{"events.*", true, "the interrupt table: what the run does from now on"},
     Declared{"contact.gap_check", true, "a numerical choice of the contact"},
     Declared{"contact.gap_tolerance", true, "a numerical choice of the contact"},
     Declared{"contact.max_fields", true, "a numerical choice of the separation"},

@@ -74,10 +74,11 @@ class Simulation {
 
   double time = 0;
   long step = 0;
-  double dt = 0;                          ///< the step being taken (set by the driver before the plan runs)
-  double dt_stable = 0;                   ///< the stability limit found by choose_time_step
-  std::array<double, 4> piston_offset{};  ///< how far each piston face has moved in [cm]
-  long contact_nodes = 0;                 ///< nodes where bodies were in contact in the last step (diagnostic)
+  double dt = 0;                              ///< the step being taken (set by the driver before the plan runs)
+  double dt_stable = 0;                       ///< the stability limit found by choose_time_step
+  std::array<double, 4> piston_offset{};      ///< how far each piston face has moved in [cm]
+  long contact_nodes = 0;                     ///< nodes where bodies were in contact in the last step (diagnostic)
+  std::vector<std::string> paused_processes;  ///< switched off by an [[events]] table: their stages skipped
 
   /// Evaluate each material's EOS on its particles' (density, energy) -> (pressure, c).
   void evaluate_material_eos();

@@ -36,6 +36,8 @@ class BodyForceProcess final : public Process {
     };
   }
 
+  bool can_pause() const override { return true; }  // a force added to the nodes; no stage replaced
+
   std::vector<std::string> carried() const override {
     if (model_->needs_labels()) return {"particles.label"};
     return {};

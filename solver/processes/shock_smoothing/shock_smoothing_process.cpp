@@ -11,6 +11,8 @@ namespace {
 
 class ShockSmoothingProcess final : public Process {
  public:
+  bool can_pause() const override { return true; }  // a smoothing after the transfer; no stage replaced
+
   std::vector<PlacedStage> stages(const Simulation&) override {
     return {{{"smooth_velocity_in_shocks",
               "relax particle velocities to the local mean where q dominates (momentum-conserving)",
