@@ -42,6 +42,9 @@ CommandLine parse(int argc, char** argv) {
     const std::string a = argv[k];
     auto value = [&](const std::string& flag) -> std::string {
       if (k + 1 >= argc) throw inchm::InputError(cli, flag + " expects a value");
+      const std::string next = argv[k + 1];
+      if (next.rfind("--", 0) == 0)
+        throw inchm::InputError(cli, flag + " expects a value, got the option '" + next + "'");
       return argv[++k];
     };
     if (a == "--set") c.overrides.push_back(value(a));

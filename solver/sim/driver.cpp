@@ -429,10 +429,35 @@ void TimeLoop::run(std::string& message, Balance& balance) {
 
 }  // namespace
 
+/// The thread count, checked: thousands of OpenMP threads crash or hang the runtime (measured:
+/// --threads 99999 segfaulted, 1000 hung on 2 cores), and past a few per core nothing is gained.
+int checked_thread_count(const RunOptions& options) {
+  const int limit = std::max(64, 4 * omp_get_num_procs());
+  const int asked = options.threads > 0 ? options.threads : omp_get_max_threads();
+  if (asked > limit)
+    throw InputError(SourceLocation{"command line", 0, 0},
+                     (options.threads > 0 ? "--threads " : "OMP_NUM_THREADS = ") + std::to_string(asked) +
+                         " is more than this machine can use: at most " + std::to_string(limit) + " (4 per core, " +
+                         std::to_string(omp_get_num_procs()) + " cores, or 64)");
+  return asked;
+}
+
+/// The output folder, made: a folder that cannot be made is bad input (exit 2), before the run.
+void make_output_folder(const RunOptions& options) {
+  const SourceLocation cli{"command line", 0, 0};
+  if (options.out_dir.empty()) throw InputError(cli, "--out expects a folder, got an empty string");
+  std::error_code ec;
+  fs::create_directories(fs::path(options.out_dir) / "fields", ec);
+  if (ec) throw InputError(cli, "--out " + options.out_dir + ": cannot make the output folder: " + ec.message());
+  const fs::path probe = fs::path(options.out_dir) / ".inchm_write_test";
+  if (!std::ofstream(probe)) throw InputError(cli, "--out " + options.out_dir + ": the folder is not writable");
+  fs::remove(probe, ec);
+}
+
 int run_scene(const scene::Scene& scene, const RunOptions& options) {
   const InterruptGuard interrupts;  // SIGINT/SIGTERM from here on: stop between steps, dump, exit 4
-  if (options.threads > 0) omp_set_num_threads(options.threads);
-  const int threads = omp_get_max_threads();
+  const int threads = checked_thread_count(options);
+  omp_set_num_threads(threads);
   refuse_output_over_input(options);
   Simulation sim(scene, options.processes ? *options.processes : process_registry());
   Baseline base;
@@ -447,6 +472,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   auto monitors = make_monitors(scene, sim);
   for (auto& m : monitors) m->start(sim);
 
+  make_output_folder(options);
   OutputFolder out(options.out_dir, sim);
   write_effective_scene(scene, sim, options, threads, out.dir());
   TimeLoop loop(scene, sim, out, monitors, base, options.quiet);

@@ -61,12 +61,24 @@ Event::Action action_of(const std::string& a) {
 std::string Event::describe() const {
   std::ostringstream os;
   switch (action) {
-    case Action::Output: os << "output"; break;
-    case Action::RestartDump: os << "restart dump"; break;
-    case Action::Stop: os << "stop"; break;
-    case Action::Set: os << "set " << key << " = " << value; break;
-    case Action::Off: os << "switch " << process << " off"; break;
-    case Action::On: os << "switch " << process << " on"; break;
+    case Action::Output:
+      os << "output";
+      break;
+    case Action::RestartDump:
+      os << "restart dump";
+      break;
+    case Action::Stop:
+      os << "stop";
+      break;
+    case Action::Set:
+      os << "set " << key << " = " << value;
+      break;
+    case Action::Off:
+      os << "switch " << process << " off";
+      break;
+    case Action::On:
+      os << "switch " << process << " on";
+      break;
   }
   if (by_step) os << " after step " << step;
   else os << " at t = " << time << " us";
