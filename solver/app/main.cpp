@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
       return inchm::kExitOk;
     }
     const inchm::scene::Scene scene = inchm::scene::load_scene(c.scene, c.overrides);
+    for (const auto& w : scene.warnings) std::cerr << w.text() << "\n";
     if (c.command == "check") {
       inchm::Simulation sim(scene);
       inchm::seed_particles(sim);

@@ -27,7 +27,9 @@ class InputError : public std::runtime_error {
   const SourceLocation& where() const { return where_; }
   const std::string& message() const { return message_; }
 
-  static std::string format(const SourceLocation& where, const std::string& message) {
+  /// `FILE:LINE:COL: SEVERITY: MESSAGE`; without a line `FILE: SEVERITY: MESSAGE` (the command
+  /// line: `command line: --set grid.cell=0.1: error: ...`).
+  static std::string format(const SourceLocation& where, const std::string& message, const char* severity = "error") {
     std::string s;
     if (!where.file.empty()) {
       s += where.file;
@@ -39,12 +41,22 @@ class InputError : public std::runtime_error {
       }
       s += ": ";
     }
-    return s + "error: " + message;
+    return s + severity + ": " + message;
   }
 
  private:
   SourceLocation where_;
   std::string message_;
+};
+
+/// Input that runs but probably does not mean what it says (a bare number in a dimensional key,
+/// a body partly outside the grid). text() is `FILE:LINE:COL: warning: MESSAGE`, as InputError's;
+/// the scene keeps its warnings (Scene::warnings) so a run can list them in its output, and the
+/// command line prints them on stderr.
+struct Warning {
+  SourceLocation where;
+  std::string message;
+  std::string text() const { return InputError::format(where, message, "warning"); }
 };
 
 /// The solution went bad (NaN, negative density, time-step collapse). The driver dumps the last

@@ -35,23 +35,24 @@ struct NamedDimension {
   Dimension dimension;
   std::string_view unit_name;
   std::string_view example;
+  std::string_view symbol;  ///< the internal unit as the parser reads it, a factor of exactly 1
 };
 
 constexpr std::array kNamedDimensions{
-    NamedDimension{"dimensionless", kDimensionless, "1", "0.5"},
-    NamedDimension{"length", kLength, "cm", "0.02 cm"},
-    NamedDimension{"time", kTime, "us", "10 us"},
-    NamedDimension{"mass", kMass, "g", "1 g"},
-    NamedDimension{"velocity", kVelocity, "cm/us", "2.1 km/s"},
-    NamedDimension{"density", kDensity, "g/cm^3", "7.85 g/cm^3"},
-    NamedDimension{"pressure", kPressure, "100 GPa (g/(cm*us^2))", "0.7 GPa"},
-    NamedDimension{"energy", kEnergy, "1e5 J (g*cm^2/us^2)", "1 kJ"},
-    NamedDimension{"specific energy", kSpecificEnergy, "1e8 J/kg (cm^2/us^2)", "1.2e5 J/kg"},
-    NamedDimension{"temperature", kTemperature, "K", "300 K"},
-    NamedDimension{"specific heat", kSpecificHeat, "1e8 J/(kg*K) (cm^2/(us^2*K))", "450 J/kg/K"},
-    NamedDimension{"acceleration", kAcceleration, "cm/us^2", "9.81 m/s^2"},
-    NamedDimension{"rate", kRate, "1/us", "1e4 1/s"},
-    NamedDimension{"viscosity", kViscosity, "1e5 Pa*s (g/(cm*us))", "1e-3 Pa*s"},
+    NamedDimension{"dimensionless", kDimensionless, "1", "0.5", ""},
+    NamedDimension{"length", kLength, "cm", "0.02 cm", "cm"},
+    NamedDimension{"time", kTime, "us", "10 us", "us"},
+    NamedDimension{"mass", kMass, "g", "1 g", "g"},
+    NamedDimension{"velocity", kVelocity, "cm/us", "2.1 km/s", "cm/us"},
+    NamedDimension{"density", kDensity, "g/cm^3", "7.85 g/cm^3", "g/cm^3"},
+    NamedDimension{"pressure", kPressure, "100 GPa (g/(cm*us^2))", "0.7 GPa", "Mbar"},
+    NamedDimension{"energy", kEnergy, "1e5 J (g*cm^2/us^2)", "1 kJ", "g*cm^2/us^2"},
+    NamedDimension{"specific energy", kSpecificEnergy, "1e8 J/kg (cm^2/us^2)", "1.2e5 J/kg", "cm^2/us^2"},
+    NamedDimension{"temperature", kTemperature, "K", "300 K", "K"},
+    NamedDimension{"specific heat", kSpecificHeat, "1e8 J/(kg*K) (cm^2/(us^2*K))", "450 J/kg/K", "cm^2/us^2/K"},
+    NamedDimension{"acceleration", kAcceleration, "cm/us^2", "9.81 m/s^2", "cm/us^2"},
+    NamedDimension{"rate", kRate, "1/us", "1e4 1/s", "1/us"},
+    NamedDimension{"viscosity", kViscosity, "1e5 Pa*s (g/(cm*us))", "1e-3 Pa*s", "Mbar*us"},
 };
 
 const NamedDimension* find_named(const Dimension& d) {
@@ -429,6 +430,25 @@ std::string internal_unit_name(const Dimension& d) {
   if (numerator.empty()) numerator += '1';
   if (denominator.empty()) return numerator;
   return numerator + "/" + (denominator_terms > 1 ? "(" + denominator + ")" : denominator);
+}
+
+std::string internal_unit_symbol(const Dimension& d) {
+  if (const NamedDimension* named = find_named(d)) return std::string(named->symbol);
+  // Base units one by one, each a factor of exactly 1: "g*cm^2/us^3/K".
+  std::string numerator;
+  std::string denominator;
+  const auto add = [&](const char* symbol, int exponent) {
+    if (exponent == 0) return;
+    std::string term = symbol;
+    if (std::abs(exponent) != 1) term += "^" + std::to_string(std::abs(exponent));
+    if (exponent > 0) numerator += (numerator.empty() ? "" : "*") + term;
+    else denominator += "/" + term;
+  };
+  add("g", d.mass);
+  add("cm", d.length);
+  add("us", d.time);
+  add("K", d.temperature);
+  return (numerator.empty() ? "1" : numerator) + denominator;
 }
 
 Quantity parse_quantity(std::string_view text) { return parse_detailed(text).quantity; }

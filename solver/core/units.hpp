@@ -45,6 +45,11 @@ std::string to_string(const Dimension& dimension);
 /// "100 GPa (g/(cm*us^2))". Dimensionless is "1".
 std::string internal_unit_name(const Dimension& dimension);
 
+/// The internal unit of a dimension spelled so that parse_as reads it back with a factor of
+/// exactly one: "cm/us", "g/cm^3", "Mbar" (pressure), "g*cm^2/us^2" (energy), "1/us" (rate);
+/// "" for dimensionless. Writing "X " + this gives the same double as the bare number X.
+std::string internal_unit_symbol(const Dimension& dimension);
+
 /// A value in internal units together with its dimension.
 struct Quantity {
   double value;

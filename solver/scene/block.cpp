@@ -1,18 +1,21 @@
 #include "scene/block.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace inchm::scene {
 namespace {
 
-SourceLocation location_of(const toml::source_region& src, const std::string& file) {
-  // Nodes patched in by --set carry no source position.
-  if (src.begin.line == 0) return SourceLocation{"command line (--set)", 0, 0};
-  // Values from --set overrides carry their own source name.
-  return SourceLocation{src.path ? std::string(*src.path) : file, static_cast<int>(src.begin.line),
-                        static_cast<int>(src.begin.column)};
+constexpr std::string_view kCommandLine = "command line: ";
+
+/// A number as short as it can be written and still read back as the same double.
+std::string shortest(double x) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, end);
 }
 
 std::string kind_name(const KeySpec& k) {
@@ -118,7 +121,78 @@ std::string format_number(double x) {
   return s;
 }
 
+/// A given number without a unit in a dimensional key is read in internal units, which is
+/// seldom what a person means by "density = 12" or "pressure = 100": a warning naming the key
+/// and the unit it was read in. Zero means the same in every unit and passes in silence.
+void warn_bare_number(Block& block, const toml::node& node, const KeySpec& k, const std::string& key_path,
+                      const SourceLocation& where) {
+  if (k.kind != KeyKind::Quantity && k.kind != KeyKind::QuantityList) return;
+  if (k.dimension == units::dimensionless()) return;
+  // A number, or a string holding only a number ("12"): both are read in internal units.
+  auto bare = [](const toml::node& n) -> std::optional<double> {
+    if (auto v = n.as_floating_point()) return v->get();
+    if (auto v = n.as_integer()) return static_cast<double>(v->get());
+    if (auto v = n.as_string()) {
+      try {
+        const auto q = units::parse_quantity(v->get());
+        if (q.dimension == units::dimensionless()) return q.value;
+      } catch (const std::invalid_argument&) {  // reported as an error by value_from already
+      }
+    }
+    return std::nullopt;
+  };
+  const std::string unit = units::internal_unit_symbol(k.dimension);
+  std::string written, meant;
+  bool warn = false;
+  if (const auto* arr = node.as_array()) {
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::node& item = *arr->get(i);
+      const auto x = bare(item);
+      if (x && *x != 0.0) warn = true;
+      const std::string text = x ? shortest(*x) : std::string(item.as_string() ? item.as_string()->get() : "?");
+      written += (i ? ", " : "") + (x ? text : "\"" + text + "\"");
+      meant += (i ? ", " : "") + std::string("\"") + (x ? text + " " + unit : text) + "\"";
+    }
+    written = "[" + written + "]";
+    meant = "[" + meant + "]";
+  } else if (const auto x = bare(node)) {
+    warn = *x != 0.0;
+    written = shortest(*x);
+    meant = "\"" + written + " " + unit + "\"";
+  }
+  if (!warn) return;
+  std::string note = units::internal_unit_name(k.dimension);
+  if (const auto paren = note.find(" ("); paren != std::string::npos) note.resize(paren);  // "100 GPa"
+  note = note == unit ? "" : ", 1 " + unit + " = " + note;
+  block.add_warning({where, "key '" + key_path + "' = " + written + " has no unit; read in internal units as " +
+                                written + " " + unit + " (" + units::to_string(k.dimension) + note + "); write " +
+                                meant + " to silence this"});
+}
+
 }  // namespace
+
+std::string command_line_source(const std::string& override_text) {
+  const auto eq = override_text.find('=');
+  std::string shown = override_text;
+  if (eq != std::string::npos) {
+    const std::string value = override_text.substr(eq + 1);
+    const bool plain = !value.empty() && value.find_first_of(" \t\"'[]{}$*?;&|<>()#") == std::string::npos;
+    if (!plain) {
+      if (value.find('"') == std::string::npos) shown = override_text.substr(0, eq + 1) + "\"" + value + "\"";
+      else if (value.find('\'') == std::string::npos) shown = "'" + override_text + "'";
+    }
+  }
+  return std::string(kCommandLine) + "--set " + shown;
+}
+
+bool on_command_line(const SourceLocation& where) { return where.file.rfind(kCommandLine, 0) == 0; }
+
+SourceLocation source_location(const toml::source_region& src, const std::string& file) {
+  const std::string path = src.path ? std::string(*src.path) : file;
+  // A --set value: the command line has no lines to point at.
+  if (path.rfind(kCommandLine, 0) == 0) return SourceLocation{path, 0, 0};
+  return SourceLocation{path, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)};
+}
 
 void Block::set(const std::string& key, Value v, SourceLocation where, bool given) {
   values_[key] = std::move(v);
@@ -145,7 +219,7 @@ bool Block::was_given(const std::string& key) const {
 }
 SourceLocation Block::where(const std::string& key) const {
   auto it = where_.find(key);
-  if (it != where_.end() && it->second.line > 0) return it->second;
+  if (it != where_.end() && (it->second.line > 0 || on_command_line(it->second))) return it->second;
   return location_;
 }
 void Block::fail(const std::string& key, const std::string& message) const {
@@ -185,7 +259,7 @@ std::string Block::to_toml() const {
 Block read_block(const toml::table& table, const BlockSpec& spec, const std::string& file, const std::string& path,
                  const std::vector<std::string>& ignore) {
   Block block(&spec, path);
-  block.set_location(location_of(table.source(), file));
+  block.set_location(source_location(table.source(), file));
   auto key_path = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
 
   for (const auto& [key, node] : table) {
@@ -196,12 +270,13 @@ Block read_block(const toml::table& table, const BlockSpec& spec, const std::str
       std::string known;
       for (const auto& k : spec.keys) known += (known.empty() ? "" : ", ") + k.name;
       for (const auto& k : ignore) known += (known.empty() ? "" : ", ") + k;
-      throw InputError(location_of(key.source(), file),
+      throw InputError(source_location(key.source(), file),
                        "unknown key '" + key_path(name) + "' (block [" + spec.name + "] accepts: " + known + ")");
     }
-    const SourceLocation where = location_of(node.source(), file);
+    const SourceLocation where = source_location(node.source(), file);
     Value value = value_from(node, *it, key_path(name), where);
     check_range(*it, value, key_path(name), where);
+    warn_bare_number(block, node, *it, key_path(name), where);
     block.set(name, std::move(value), where, true);
   }
   for (const auto& k : spec.keys) {

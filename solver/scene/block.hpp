@@ -37,12 +37,16 @@ class Block {
   /// Raise an InputError at `key` (its given location, else the block's).
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
+  /// What was read but probably not meant (a bare number in a dimensional key), in key order.
+  const std::vector<Warning>& warnings() const { return warnings_; }
+
   /// TOML lines `key = value  # unit` for the effective scene.
   std::string to_toml() const;
 
   // Filled by read_block.
   void set(const std::string& key, Value v, SourceLocation where, bool given);
   void set_location(SourceLocation where) { location_ = std::move(where); }
+  void add_warning(Warning w) { warnings_.push_back(std::move(w)); }
 
  private:
   const Value& get(const std::string& key) const;
@@ -52,7 +56,16 @@ class Block {
   std::map<std::string, Value> values_;
   std::map<std::string, SourceLocation> where_;
   std::map<std::string, bool> given_;
+  std::vector<Warning> warnings_;
 };
+
+/// The source name of TOML parsed from a `--set` value: "command line: --set grid.cell=0.1"
+/// (the value quoted when it holds spaces or quotes). Locations with this name carry no line.
+std::string command_line_source(const std::string& override_text);
+/// Whether a location is on the command line (a --set value), not in a file.
+bool on_command_line(const SourceLocation& where);
+/// Where a TOML node or key was read: FILE:LINE:COL, or the --set it came from.
+SourceLocation source_location(const toml::source_region& src, const std::string& file);
 
 /// Validate `table` against `spec`: unknown keys, wrong types, wrong units, bad choices and
 /// missing required keys are InputErrors naming file, line, column and key. `ignore` lists

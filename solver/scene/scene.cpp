@@ -1,8 +1,10 @@
 #include "scene/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "eos/eos.hpp"
 #include "fracture/fracture.hpp"
@@ -15,11 +17,9 @@
 namespace inchm::scene {
 namespace {
 
-/// Where a TOML node was read (a --set value carries its own source name).
+/// Where a TOML node was read (a --set value names the command line).
 SourceLocation where_of(const toml::node& node, const std::string& file) {
-  const auto& src = node.source();
-  return {src.path ? std::string(*src.path) : file, static_cast<int>(src.begin.line),
-          static_cast<int>(src.begin.column)};
+  return source_location(node.source(), file);
 }
 
 /// The required sub-table `path.key` (e.g. a material's [materials.eos]).
@@ -31,26 +31,51 @@ const toml::table& sub_table(const toml::table& parent, const std::string& key, 
   return *node->as_table();
 }
 
+/// `text` as a TOML basic string ("..." with escapes).
+std::string toml_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
 /// Apply one `a.b.c=value` override to the TOML tree. Array elements are addressed by index
 /// (bodies.0.density). The value is read as a TOML value if it parses as one, else as a string
-/// (so units need no quotes: --set grid.cell=0.01cm).
+/// (so units need no quotes: --set grid.cell=0.01cm). Every node and key it adds carries the
+/// source name command_line_source(text), so an error or warning about it names the --set,
+/// not a line of the scene file.
 void apply_override(toml::table& root, const std::string& text) {
-  const SourceLocation where{"--set " + text, 0, 0};
+  const std::string source = command_line_source(text);
+  const SourceLocation where{source, 0, 0};
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError(where, "expected --set key.path=value");
   const std::string path = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
+  // "v = VALUE" parsed under the command-line source name.
+  auto parse_value = [&](const std::string& toml_value) {
+    return toml::parse("v = " + toml_value, std::string_view(source));
+  };
 
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  if (parts.empty() || std::find(parts.begin(), parts.end(), "") != parts.end())
+    throw InputError(where, "expected --set key.path=value (a key path like grid.cell)");
 
   toml::node* node = &root;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     if (auto* tbl = node->as_table()) {
       toml::node* next = tbl->get(parts[k]);
       if (!next) {
-        tbl->insert(parts[k], toml::table{});
+        toml::table made = parse_value("{}");
+        toml::node& empty = *made.get("v");
+        tbl->insert(toml::key(parts[k], toml::source_region(empty.source())), std::move(*empty.as_table()));
         next = tbl->get(parts[k]);
       }
       node = next;
@@ -70,12 +95,14 @@ void apply_override(toml::table& root, const std::string& text) {
 
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value, std::string_view("--set " + text));
+    parsed = parse_value(value);
   } catch (const toml::parse_error&) {
-    parsed = toml::table{};
-    parsed.insert("v", value);
+    parsed = parse_value(toml_string(value));  // not a TOML value: the text itself ("0.01cm")
   }
-  tbl->insert_or_assign(parts.back(), *parsed.get("v"));
+  toml::node& v = *parsed.get("v");
+  // Moved, not copied: a copied toml++ node loses its source.
+  v.visit(
+      [&](auto&& n) { tbl->insert_or_assign(toml::key(parts.back(), toml::source_region(n.source())), std::move(n)); });
 }
 
 /// The key table of a shape, from its `type`.
@@ -144,9 +171,11 @@ BoundaryKind boundary_kind(const std::string& s) {
 int whole_cells(double extent, double h, const Block& grid, const std::string& key) {
   const double n = extent / h;
   const long rounded = std::lround(n);
+  // The extent and the cell together miss: blame the one a --set gave, if one did.
   if (rounded < 1 || std::abs(n - static_cast<double>(rounded)) > 1e-6 * std::max(1.0, n))
-    grid.fail(key, "the extent (" + std::to_string(extent) + ") must be a whole number of cells of size " +
-                       std::to_string(h) + " (got " + std::to_string(n) + ")");
+    grid.fail(on_command_line(grid.where("cell")) ? "cell" : key,
+              "the extent (" + std::to_string(extent) + ") must be a whole number of cells of size " +
+                  std::to_string(h) + " (got " + std::to_string(n) + ")");
   if (rounded > 100'000'000)  // 1e8 cells in one direction: far past any machine's memory in 2D
     grid.fail("cell", "gives " + std::to_string(rounded) + " cells along " + key.substr(0, 1) +
                           " (at most 1e8 in a direction): use a larger cell");
@@ -503,6 +532,124 @@ void read_monitors(Scene& s, const toml::table& root) {
   }
 }
 
+/// "x 0..10 cm, y 0..5 cm" of a box {x0, x1, y0, y1}.
+std::string box_text(double x0, double x1, double y0, double y1) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "x " << x0 << ".." << x1 << " cm, y " << y0 << ".." << y1 << " cm";
+  return os.str();
+}
+
+/// How a body's particle lattice meets the grid: seed_particles puts particles at
+/// node_x(i) + (a + 1/2) h/n for the cells i of the grid only, so lattice points of the body
+/// beyond a side are dropped. Beyond a symmetry side or the axis they are not counted: the
+/// mirror image there is the part of the body the grid does not hold (a disc centred on the
+/// axis). Counted without the random perturbation.
+struct Coverage {
+  long inside = 0;       ///< lattice points of the body inside the grid
+  long dropped = 0;      ///< ... beyond a side that is not a mirror (-1: too many to count)
+  bool outside = false;  ///< the body's box reaches past a side that is not a mirror
+};
+
+Coverage body_coverage(const Scene& s, const BodySetting& body) {
+  const double h = s.cell;
+  const int n = body.particles_per_cell;
+  const double spacing = h / n;
+  const auto box = body.region.bounds();
+  auto mirror = [&](Side side) {
+    const auto kind = s.side(side).kind;
+    return kind == BoundaryKind::Symmetry || kind == BoundaryKind::Axis;
+  };
+  const bool mx0 = mirror(Side::XMin), mx1 = mirror(Side::XMax), my0 = mirror(Side::YMin), my1 = mirror(Side::YMax);
+  // Cell ranges of the box; a box past any sensible size is clamped to a margin around the grid
+  // (the points there are then not counted one by one).
+  const double i_lo = std::floor((box[0] - s.x_min) / h), i_hi = std::ceil((box[1] - s.x_min) / h);
+  const double j_lo = std::floor((box[2] - s.y_min) / h), j_hi = std::ceil((box[3] - s.y_min) / h);
+  Coverage c;
+  c.outside = (i_lo < 0 && !mx0) || (i_hi > s.cells_x && !mx1) || (j_lo < 0 && !my0) || (j_hi > s.cells_y && !my1);
+  const double points = (i_hi - i_lo) * (j_hi - j_lo) * n * n;
+  const bool countable = points <= 5e7;
+  auto clamp = [&](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, double(lo), double(hi))); };
+  const int i0 = countable ? static_cast<int>(i_lo) : clamp(i_lo, 0, s.cells_x);
+  const int i1 = countable ? static_cast<int>(i_hi) : clamp(i_hi, 0, s.cells_x);
+  const int j0 = countable ? static_cast<int>(j_lo) : clamp(j_lo, 0, s.cells_y);
+  const int j1 = countable ? static_cast<int>(j_hi) : clamp(j_hi, 0, s.cells_y);
+  for (int j = j0; j < j1; ++j)
+    for (int i = i0; i < i1; ++i) {
+      const bool in_grid = i >= 0 && i < s.cells_x && j >= 0 && j < s.cells_y;
+      const bool beyond = (i < 0 && !mx0) || (i >= s.cells_x && !mx1) || (j < 0 && !my0) || (j >= s.cells_y && !my1);
+      if (!in_grid && !beyond) continue;  // only past a mirror side: the image's part
+      for (int b = 0; b < n; ++b)
+        for (int a = 0; a < n; ++a) {
+          // As seed_particles: Grid::node_x(i) = x_min + h i.
+          const double x = (s.x_min + h * i) + (a + 0.5) * spacing;
+          const double y = (s.y_min + h * j) + (b + 0.5) * spacing;
+          if (!body.region.contains(x, y)) continue;
+          ++(in_grid ? c.inside : c.dropped);
+        }
+    }
+  if (!countable && c.outside) c.dropped = -1;
+  return c;
+}
+
+/// Every body must put particles on the grid: one with none is an error at its [[bodies]]
+/// line (wholly outside the grid, or between the particle positions); one partly outside a
+/// side (not a symmetry side or the axis) is a warning with the counts.
+void check_bodies_in_grid(Scene& s) {
+  const std::string grid = box_text(s.x_min, s.x_max, s.y_min, s.y_max);
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    const auto& body = s.bodies[k];
+    const Block& bb = s.body_blocks[k];
+    const auto box = body.region.bounds();
+    const std::string name = "body " + std::to_string(k) + " (material '" + body.material + "')";
+    const std::string where_text = "grid " + grid + "; body " + box_text(box[0], box[1], box[2], box[3]);
+    const Coverage c = body_coverage(s, body);
+    if (c.inside == 0) {
+      const bool off_grid = box[1] <= s.x_min || box[0] >= s.x_max || box[3] <= s.y_min || box[2] >= s.y_max;
+      std::ostringstream why;
+      why.precision(6);
+      if (off_grid || c.dropped != 0) why << "is wholly outside the grid (" << where_text << ")";
+      else
+        why << "is smaller than a particle: no particle position falls inside its shape (" << where_text
+            << "; particle spacing " << s.cell / body.particles_per_cell
+            << " cm: use a finer grid.cell or more particles_per_cell)";
+      throw InputError(bb.location(), name + " has no particles: it " + why.str());
+    }
+    if (!c.outside || c.dropped == 0) continue;
+    std::string counts = c.dropped < 0 ? "particles beyond the grid dropped"
+                                       : std::to_string(c.dropped) + " of " + std::to_string(c.dropped + c.inside) +
+                                             " particles dropped";
+    if (body.perturbation > 0) counts += " (counted before the random perturbation)";
+    s.warnings.push_back({bb.location(), name + " is partly outside the grid: " + counts + " (" + where_text + ")"});
+  }
+}
+
+/// The warnings of every block, in the order of the file, then those of the --set values in
+/// the order given.
+void collect_key_warnings(Scene& s) {
+  std::vector<const Block*> blocks{&s.run, &s.grid, &s.numerics, &s.viscosity, &s.boundaries, &s.output};
+  for (const auto* list : {&s.material_blocks, &s.eos_blocks, &s.body_blocks, &s.shape_blocks, &s.monitor_blocks})
+    for (const auto& b : *list) blocks.push_back(&b);
+  for (const auto* list : {&s.strength_blocks, &s.fracture_blocks})
+    for (const auto& b : *list)
+      if (b) blocks.push_back(&*b);
+  if (!s.body_force_type.empty()) blocks.push_back(&s.body_force);
+  if (s.contact) blocks.push_back(&*s.contact);
+  for (const Block* b : blocks) s.warnings.insert(s.warnings.end(), b->warnings().begin(), b->warnings().end());
+}
+
+/// File warnings by line and column, then command-line ones in the order of the --set values.
+void sort_warnings(Scene& s) {
+  auto rank = [&](const Warning& w) {
+    long set = -1;
+    for (std::size_t k = 0; k < s.overrides.size(); ++k)
+      if (w.where.file == command_line_source(s.overrides[k])) set = static_cast<long>(k);
+    return std::tuple(set, w.where.line, w.where.column);
+  };
+  std::stable_sort(s.warnings.begin(), s.warnings.end(),
+                   [&](const Warning& a, const Warning& b) { return rank(a) < rank(b); });
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
@@ -520,6 +667,9 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   read_contact(s, root);
   check_node_memory(s);
   read_monitors(s, root);
+  collect_key_warnings(s);
+  check_bodies_in_grid(s);
+  sort_warnings(s);
   return s;
 }
 

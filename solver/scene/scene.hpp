@@ -83,6 +83,10 @@ struct Scene {
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::vector<std::string> overrides;
+  /// What was read but probably not meant (bare numbers in dimensional keys, bodies partly
+  /// outside the grid): file ones by line, then the --set ones. The command line prints them on
+  /// stderr; a run's output may list them too.
+  std::vector<Warning> warnings;
 
   // Resolved settings.
   Geometry geometry;

@@ -126,6 +126,16 @@ void seed_particles(Simulation& sim) {
   }
   if (ps.size() == 0)
     throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
+  // The loader refuses a body with no particle position in the grid; one can still lose all of
+  // them to later bodies, which replace earlier ones where they overlap.
+  std::vector<std::size_t> seeded(scene.bodies.size(), 0);
+  for (auto b : body_of) ++seeded[static_cast<std::size_t>(b)];
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    if (seeded[b] == 0)
+      throw InputError(scene.body_blocks[b].location(),
+                       "body " + std::to_string(b) + " (material '" + scene.bodies[b].material +
+                           "') has no particles: later bodies, which replace earlier ones where they overlap, "
+                           "cover all of it");
   for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
   for (const auto& p : sim.processes) p->seeded(sim, body_of);
 
