@@ -140,3 +140,23 @@ def radius(snap: Mapping[str, Any], centre=(0.0, 0.0)) -> np.ndarray:
     """Distance of each particle from ``centre``."""
     pos = np.asarray(snap["position"], dtype=float)
     return np.hypot(pos[:, 0] - centre[0], pos[:, 1] - centre[1])
+
+
+# The internal units as scene files spell them ("0.25 us", "1.0 Mbar"): each is a factor of
+# exactly one (core/units.cpp, internal_unit_symbol), so the number before it is the value.
+INTERNAL_UNITS = ("cm", "us", "g", "cm/us", "g/cm^3", "Mbar", "g*cm^2/us^2", "cm^2/us^2", "K",
+                  "cm^2/us^2/K", "cm/us^2", "1/us", "Mbar*us")
+
+
+def scene_value(value: Any) -> Any:
+    """A scene-file value in internal units: a number as it is, a string "X UNIT" with UNIT
+    an internal unit as the float X, a list element by element. Other units are not
+    converted here (ValueError): read those through `inchm check`'s effective scene."""
+    if isinstance(value, list):
+        return [scene_value(v) for v in value]
+    if isinstance(value, str):
+        number, _, unit = value.strip().partition(" ")
+        if unit.strip() not in INTERNAL_UNITS:
+            raise ValueError(f"scene value {value!r} is not in internal units {INTERNAL_UNITS}")
+        return float(number)
+    return value

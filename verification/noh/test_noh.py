@@ -17,7 +17,7 @@ import pytest
 from verification import runs
 from verification.exact.noh import Noh
 from verification.inchm_io import (VERIFICATION_DIR, last_snapshot, read_history,
-                                   read_summary)
+                                   read_summary, scene_value)
 from verification.noh import measure, peer
 from verification.vv import record
 
@@ -465,12 +465,12 @@ def test_peer_scene_geometry():
     vertex but the origin lies on that curve (to the 6 decimals written), and they span
     0 .. 90 degrees."""
     scene = tomllib.loads((VERIFICATION_DIR / peer.SCENE).read_text(encoding="utf-8"))
-    pts = np.asarray(scene["bodies"][0]["shape"]["points"], float).reshape(-1, 2)
+    pts = np.asarray(scene_value(scene["bodies"][0]["shape"]["points"]), float).reshape(-1, 2)
     assert np.all(pts[0] == 0.0)
     r, theta = np.hypot(pts[1:, 0], pts[1:, 1]), np.arctan2(pts[1:, 1], pts[1:, 0])
     off = float(np.max(np.abs(r - (2.1 + measure.box_edge_radius(theta)))))
     assert theta[0] == 0.0 and theta[-1] == pytest.approx(0.5 * np.pi)
-    assert scene["run"]["end_time"] == peer.T_END
+    assert scene_value(scene["run"]["end_time"]) == peer.T_END
     assert CASE.gate("Athena set-up: polygon off r = 2.1 + b(theta)", off, "<=", 2e-6,
                      "vertices written to 6 decimals")
 

@@ -16,7 +16,7 @@ from typing import Dict, List, Tuple
 
 from verification import runs
 from verification.exact.riemann import TORO_TESTS, RiemannProblem, toro
-from verification.inchm_io import VERIFICATION_DIR
+from verification.inchm_io import VERIFICATION_DIR, scene_value
 from verification.toro.strip import refine_sets
 
 #: The sampled interval of every test: Toro's domain.
@@ -65,12 +65,12 @@ def _load(number: int) -> ToroCase:
     scene = f"toro/toro{number}.toml"
     with open(VERIFICATION_DIR / scene, "rb") as f:
         data = tomllib.load(f)
-    t_end = float(data["run"]["end_time"])
+    t_end = float(scene_value(data["run"]["end_time"]))
     if t_end != TORO_TESTS[number]["t_end"]:
         raise ValueError(f"{scene}: end_time {t_end} is not Toro's "
                          f"{TORO_TESTS[number]['t_end']}")
     return ToroCase(number, scene, t_end,
-                    (float(data["grid"]["x_min"]), float(data["grid"]["x_max"])))
+                    (float(scene_value(data["grid"]["x_min"])), float(scene_value(data["grid"]["x_max"]))))
 
 
 CASES: Dict[int, ToroCase] = {n: _load(n) for n in range(1, 6)}

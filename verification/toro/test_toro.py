@@ -15,7 +15,7 @@ from verification import runs
 from verification.analysis import match_by_initial_position, max_relative_difference
 from verification.exact.riemann import RiemannProblem
 from verification.inchm_io import (VERIFICATION_DIR, last_snapshot, read_history,
-                                   read_snapshot, read_summary, snapshot_files)
+                                   read_snapshot, read_summary, scene_value, snapshot_files)
 from verification.toro.cases import CASES, INTERVAL
 from verification.toro.strip import FIELDS, l1_errors, observed_orders
 from verification.vv import record
@@ -191,8 +191,8 @@ def _bodies_along_x(data):
     out = []
     for b in data["bodies"]:
         s = b["shape"]
-        out.append((s["x_min"], s["x_max"], b["density"], b.get("velocity", [0, 0])[0],
-                    b["pressure"]))
+        out.append((scene_value(s["x_min"]), scene_value(s["x_max"]), scene_value(b["density"]),
+                    scene_value(b.get("velocity", [0, 0]))[0], scene_value(b["pressure"])))
     return sorted(out)
 
 
