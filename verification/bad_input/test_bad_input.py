@@ -4,13 +4,14 @@ inchm exit codes: 0 ok, 2 bad input (scene or command line), 3 numerical
 failure.  See README.md in this folder."""
 
 import re
+import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from verification.inchm_io import (read_snapshot, read_summary, run_inchm,
-                                   snapshot_files)
+                                   snapshot_files, solver_binary)
 
 pytestmark = pytest.mark.quick
 
@@ -134,3 +135,103 @@ def test_cells_past_any_machine(out_dir):
     proc = run_inchm(VERIFICATION / "sod" / "sod_x.toml", out_dir, sets=["grid.cell=5e-10"], timeout=60)
     assert proc.returncode == BAD_INPUT, proc.stderr
     assert "grid.cell" in proc.stderr and "at most 1e8" in proc.stderr, proc.stderr
+
+
+# --- warnings and the errors a new user meets first (bare numbers, bodies off the grid, --set)
+
+REPO = VERIFICATION.parent
+WARNING = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): warning: (?P<msg>.*)$", re.M)
+
+
+def _check(scene, *sets):
+    cmd = [str(solver_binary()), "check", str(scene)]
+    for s in sets:
+        cmd += ["--set", s]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+
+
+def test_bare_number_warns_with_key_unit_and_line(tmp_path):
+    """A bare number in a dimensional key runs, read in internal units, with a warning that
+    names the file, line and column, the key and the unit it was read in."""
+    text = (VERIFICATION / "sod" / "sod_x.toml").read_text(encoding="utf-8")
+    assert 'density = "0.125 g/cm^3"' in text
+    scene = tmp_path / "bare.toml"
+    scene.write_text(text.replace('density = "0.125 g/cm^3"', "density = 12"), encoding="utf-8")
+    proc = _check(scene)
+    assert proc.returncode == 0, proc.stderr
+    warnings = WARNING.findall(proc.stderr)
+    assert len(warnings) == 1, proc.stderr
+    file, line, col, msg = warnings[0]
+    assert Path(file).resolve() == scene.resolve()
+    assert (int(line), int(col)) == (41, 11)
+    assert msg == ("key 'bodies.1.density' = 12 has no unit; read in internal units as 12 g/cm^3 "
+                   "(density); write \"12 g/cm^3\" to silence this")
+    assert "density = 12.0  # g/cm^3" in proc.stdout  # the effective scene: 12 internal units
+
+
+def test_body_partly_outside_the_grid_warns_with_counts():
+    scene = VERIFICATION / "sod" / "sod_x.toml"
+    proc = _check(scene, "bodies.1.shape.x_max=0.75 cm")
+    assert proc.returncode == 0, proc.stderr
+    warnings = WARNING.findall(proc.stderr)
+    assert len(warnings) == 1, proc.stderr
+    file, line, col, msg = warnings[0]
+    assert Path(file).resolve() == scene.resolve() and (int(line), int(col)) == (39, 1)  # its [[bodies]]
+    assert msg == ("body 1 (material 'gas') is partly outside the grid: 512 of 1536 particles dropped "
+                   "(grid x -0.5..0.5 cm, y 0..0.03125 cm; body x 0..0.75 cm, y 0..0.03125 cm)")
+    assert "# particles: 2048" in proc.stdout  # 1024 of each body, as without the overhang
+
+
+@pytest.mark.parametrize("x_min,x_max,why", [("-3 cm", "-2 cm", "it is wholly outside the grid"),
+                                             ("-0.0015 cm", "0.0015 cm", "it is smaller than a particle")])
+def test_body_with_no_particles_is_an_error_at_its_line(out_dir, x_min, x_max, why):
+    scene = VERIFICATION / "sod" / "sod_x.toml"
+    proc = run_inchm(scene, out_dir, sets=[f"bodies.0.shape.x_min={x_min}", f"bodies.0.shape.x_max={x_max}"],
+                     timeout=60)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    line, col, msg = _error_location(proc.stderr, scene)
+    assert (line, col) == (28, 1)  # the first [[bodies]]
+    assert msg.startswith("body 0 (material 'gas') has no particles: " + why), msg
+    assert not (out_dir / "summary.json").exists()
+
+
+@pytest.mark.parametrize("set_value,shown,message", [
+    ("grid.cell=3 km/s", 'grid.cell="3 km/s"', "key 'grid.cell': expected a length"),
+    ("grid.cell=0.03cm", "grid.cell=0.03cm", "key 'grid.cell': the extent"),
+    ("grid.bogus=3", "grid.bogus=3", "unknown key 'grid.bogus'"),
+    ("run.cfl=7", "run.cfl=7", "key 'run.cfl': must be"),
+    ("grid.geometry=3", "grid.geometry=3", "key 'grid.geometry' expects one of"),
+])
+def test_set_error_is_blamed_on_the_command_line(set_value, shown, message):
+    """An error in a --set value names the command line, never a line of the scene file."""
+    proc = _check(VERIFICATION / "sod" / "sod_x.toml", set_value)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    assert proc.stderr.startswith(f"command line: --set {shown}: error: {message}"), proc.stderr
+    assert "sod_x.toml:" not in proc.stderr
+
+
+def test_set_warning_is_blamed_on_the_command_line():
+    proc = _check(VERIFICATION / "sod" / "sod_x.toml", "bodies.0.density=2")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ("command line: --set bodies.0.density=2: warning: key 'bodies.0.density' = 2 has no "
+                           "unit; read in internal units as 2 g/cm^3 (density); write \"2 g/cm^3\" to silence "
+                           "this\n")
+
+
+PROJECT_SCENES = sorted(p.relative_to(REPO).as_posix()
+                        for folder in ("verification", "validation", "examples")
+                        for p in (REPO / folder).rglob("*.toml")
+                        if p.parent != HERE)
+
+
+def test_project_scenes_are_found():
+    assert len(PROJECT_SCENES) >= 45, PROJECT_SCENES
+
+
+@pytest.mark.parametrize("scene", PROJECT_SCENES)
+def test_project_scene_checks_without_warnings(scene):
+    """The project's own scenes give every dimensional value its unit and keep their bodies
+    on the grid: `inchm check` passes without a warning."""
+    proc = _check(REPO / scene)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning:" not in proc.stderr, proc.stderr
