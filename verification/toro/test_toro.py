@@ -228,7 +228,7 @@ def test_ends_do_not_reach_sampled_interval(n):
                                         gamma=1.4, x0=edge)
                 front = edge + mirror.wave_speeds()["left_head"] * t if u != 0 else edge
         elif kind == "piston":
-            v = bounds[f"{side}_velocity"] * (1.0 if low else -1.0)  # + = into the domain
+            v = scene_value(bounds[f"{side}_velocity"]) * (1.0 if low else -1.0)  # + = into the domain
             assert v == pytest.approx(u, rel=1e-12), f"{side}: piston must move with the gas"
             a = np.sqrt(1.4 * p / rho)
             front = edge + (u + a if low else u - a) * t
