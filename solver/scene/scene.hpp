@@ -84,6 +84,10 @@ struct Scene {
   std::vector<Block> event_blocks;    ///< [[events]]: the interrupt table (sim/events.hpp)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::vector<std::string> overrides;
+  /// What was read but probably not meant (bare numbers in dimensional keys, bodies partly
+  /// outside the grid): file ones by line, then the --set ones. The command line prints them on
+  /// stderr; a run's output may list them too.
+  std::vector<Warning> warnings;
 
   // Resolved settings.
   Geometry geometry;

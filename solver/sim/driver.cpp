@@ -462,7 +462,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   Simulation sim(scene, options.processes ? *options.processes : process_registry());
   Baseline base;
   const bool restart = !options.restart_file.empty();
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;  // the scene's (printed when it was read), then the restart's
   if (restart) warnings = restore(sim, options.restart_file, base, true);
   else if (!options.initial_state.empty()) restore(sim, options.initial_state, base, false);
   else seed_particles(sim);
@@ -485,6 +485,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   // reader whether the process is still there.
   RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, warnings};
   for (const auto& w : warnings) std::cerr << "inchm: warning: " << w << "\n";
+  for (auto w = scene.warnings.rbegin(); w != scene.warnings.rend(); ++w)
+    report.warnings.insert(report.warnings.begin(), w->text());
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
 
   const auto wall_start = Clock::now();

@@ -15,7 +15,7 @@ from verification import runs
 from verification.analysis import match_by_initial_position, max_relative_difference
 from verification.exact.riemann import RiemannProblem
 from verification.inchm_io import (VERIFICATION_DIR, last_snapshot, read_history,
-                                   read_snapshot, read_summary, snapshot_files)
+                                   read_snapshot, read_summary, scene_value, snapshot_files)
 from verification.toro.cases import CASES, INTERVAL
 from verification.toro.strip import FIELDS, l1_errors, observed_orders
 from verification.vv import record
@@ -191,8 +191,8 @@ def _bodies_along_x(data):
     out = []
     for b in data["bodies"]:
         s = b["shape"]
-        out.append((s["x_min"], s["x_max"], b["density"], b.get("velocity", [0, 0])[0],
-                    b["pressure"]))
+        out.append((scene_value(s["x_min"]), scene_value(s["x_max"]), scene_value(b["density"]),
+                    scene_value(b.get("velocity", [0, 0]))[0], scene_value(b["pressure"])))
     return sorted(out)
 
 
@@ -228,7 +228,7 @@ def test_ends_do_not_reach_sampled_interval(n):
                                         gamma=1.4, x0=edge)
                 front = edge + mirror.wave_speeds()["left_head"] * t if u != 0 else edge
         elif kind == "piston":
-            v = bounds[f"{side}_velocity"] * (1.0 if low else -1.0)  # + = into the domain
+            v = scene_value(bounds[f"{side}_velocity"]) * (1.0 if low else -1.0)  # + = into the domain
             assert v == pytest.approx(u, rel=1e-12), f"{side}: piston must move with the gas"
             a = np.sqrt(1.4 * p / rho)
             front = edge + (u + a if low else u - a) * t
