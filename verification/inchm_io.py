@@ -20,6 +20,8 @@ Coordinates helpers: :func:`radius` for a particle set about a centre.
 
 from __future__ import annotations
 
+import contextlib
+
 import os
 import subprocess
 import sys
@@ -124,6 +126,19 @@ def read_snapshot(path: PathLike) -> Dict[str, Any]:
     of all file attributes, bytes decoded) and ``path``.
     """
     return inchm_results.Snapshot(path).as_dict()
+
+
+@contextlib.contextmanager
+def edited_dump(path: PathLike):
+    """Open a snapshot copy for editing (h5py "r+") as a prepared initial state. inchm's
+    checksum no longer holds once the values change, so it is dropped: ``--initial-state``
+    accepts a dump without one (a file from another program), ``--restart`` refuses it, and
+    a changed dump that kept its checksum is refused as corrupt."""
+    import h5py
+    with h5py.File(path, "r+") as f:
+        if "checksum" in f.attrs:
+            del f.attrs["checksum"]
+        yield f
 
 
 def snapshot_files(out: PathLike, prefix: str = "snapshot_"):

@@ -16,15 +16,13 @@ from typing import Callable, Dict, Sequence
 
 import numpy as np
 
-from verification.inchm_io import run_inchm, snapshot_files
+from verification.inchm_io import edited_dump, run_inchm, snapshot_files
 
 HERE = Path(__file__).resolve().parent
 
 
 def run(scene: Path, out: Path, sets: Sequence[str], velocity: Callable, timeout: float = 600.0) -> Path:
     """Seed, set the velocities, run; the output folder of the real run (out / "run")."""
-    import h5py
-
     out = Path(out)
     if out.exists():
         shutil.rmtree(out)
@@ -34,7 +32,7 @@ def run(scene: Path, out: Path, sets: Sequence[str], velocity: Callable, timeout
         raise RuntimeError(seed.stderr)
     state = out / "initial_state.h5"
     shutil.copyfile(snapshot_files(out / "seed")[0], state)
-    with h5py.File(state, "r+") as f:
+    with edited_dump(state) as f:
         f["velocity"][...] = velocity(f["position"][()], f["material"][()])
     shutil.rmtree(out / "seed")
     proc = run_inchm(scene, out / "run", sets=sets, timeout=timeout, extra_args=["--initial-state", str(state)])

@@ -20,7 +20,7 @@ from pathlib import Path
 
 
 from verification.fracture import prepared
-from verification.inchm_io import run_inchm, snapshot_files
+from verification.inchm_io import edited_dump, run_inchm, snapshot_files
 
 SCENE = prepared.HERE / "pulled.toml"
 SCENE_SEPARATED = prepared.HERE / "pulled_separated.toml"  # one body, [contact] fields = "fragments"
@@ -54,8 +54,6 @@ def run(out: Path, cell: float, every: float = 0.05, separated: bool = False) ->
     """Both stages; the folder of stage 2 (its times start at 0 at the reversal). separated:
     the one-body bar of pulled_separated.toml ([contact] fields = "fragments"), its halves set
     through a prepared state."""
-    import h5py
-
     out = Path(out)
     if out.exists():
         shutil.rmtree(out)
@@ -70,7 +68,7 @@ def run(out: Path, cell: float, every: float = 0.05, separated: bool = False) ->
         first = out / "open"
     state = out / "reversed.h5"
     shutil.copyfile(snapshot_files(first)[-1], state)
-    with h5py.File(state, "r+") as f:
+    with edited_dump(state) as f:
         f["velocity"][...] = -f["velocity"][()]
         f.attrs["time"] = 0.0
     two = run_inchm(scene, out / "close",

@@ -13,10 +13,9 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-import h5py
 import numpy as np
 
-from verification.inchm_io import read_snapshot, run_inchm, snapshot_files
+from verification.inchm_io import edited_dump, read_snapshot, run_inchm, snapshot_files
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE / "verney_cylinder.toml"
@@ -30,7 +29,7 @@ def initial_state(seed_out: Path, path: Path, cell: float) -> None:
         raise RuntimeError(proc.stderr)
     src = snapshot_files(seed_out)[0]
     shutil.copyfile(src, path)
-    with h5py.File(path, "r+") as f:
+    with edited_dump(path) as f:
         pos = f["position"][()]
         r = np.hypot(pos[:, 0], pos[:, 1])
         a0 = R_IN * V_IN
