@@ -15,7 +15,7 @@ exists and its stamp (binary and scene hashes, arguments) matches this invocatio
 
 Compared: the exit codes; the set of fields/*.h5 files and in each every group, dataset
 (shape, dtype, values bit for bit, so NaN positions and signed zeros count) and attribute
-(except `revision`); every top-level *.csv (history.csv, materials.csv, rod_*.csv) cell by
+(except `revision` and the `checksum` that covers it); every top-level *.csv (history.csv, materials.csv, rod_*.csv) cell by
 cell as text; summary.json recursively, numbers exactly, without the timing keys. A differing
 `step_plan` is reported, and fails only with --plan-must-match.
 Exit status: 0 all identical, 1 any difference, 2 usage error.
@@ -43,8 +43,10 @@ SCENE_DIRS = ("verification", "validation")
 # summary.json keys left out of the comparison: timings, memory, the build's revision, and
 # step_plan (compared on its own: a note, or a difference with --plan-must-match)
 SKIPPED_SUMMARY_KEYS = {"wall_seconds", "particle_steps_per_second", "peak_memory_bytes",
-                        "stage_seconds", "revision", "step_plan"}
-IGNORED_H5_ATTRS = {"revision"}
+                        "stage_seconds", "revision", "step_plan", "pid"}
+# The checksum covers the revision string, so it differs with it; every value it covers is
+# compared on its own.
+IGNORED_H5_ATTRS = {"revision", "checksum"}
 MAX_SHOWN = 5          # differences printed per (scene, threads)
 ADDED = "added: "      # prefix of a difference that is only something the new run has in addition
 NOTE = "note: "        # prefix of a remark that is never a difference

@@ -3,6 +3,8 @@
 
 #include "fracture/fragments.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -155,37 +157,57 @@ Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options
       nearest[p] = q;
     }
   };
-  for (std::size_t b = 0; b < bins.count(); ++b) {
-    const auto m = bins.members(b);
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const std::int32_t p = m[i];
-      const double pax = f * in.half_x[p], pay = f * in.half_y[p];
-      for (std::size_t j = i + 1; j < m.size(); ++j) {
-        const std::int32_t q = m[j];
-        if (group(p) != group(q)) continue;
-        const double qax = f * in.half_x[q], qay = f * in.half_y[q];
-        const double cx = std::max(in.x[p] - pax, in.x[q] - qax), cy = std::max(in.y[p] - pay, in.y[q] - qay);
-        const double sx = std::min(in.x[p] + pax, in.x[q] + qax) - cx;
-        const double sy = std::min(in.y[p] + pay, in.y[q] + qay) - cy;
-        if (!(sx > 0 && sy > 0) || bins.bin_of(cx, cy) != b) continue;  // out of reach, or another bin's pair
-        const bool fp = failed(p), fq = failed(q);
-        if (fp && fq) {
-          failed_pairs.emplace_back(p, q);
-        } else if (fp) {
-          attach(p, q);
-        } else if (fq) {
-          attach(q, p);
-        } else {
-          const double px = std::min(in.x[p] + in.half_x[p], in.x[q] + in.half_x[q]) -
-                            std::max(in.x[p] - in.half_x[p], in.x[q] - in.half_x[q]);
-          const double py = std::min(in.y[p] + in.half_y[p], in.y[q] + in.half_y[q]) -
-                            std::max(in.y[p] - in.half_y[p], in.y[q] - in.half_y[q]);
-          const bool face = px > share * 2 * std::min(in.half_x[p], in.half_x[q]) ||
-                            py > share * 2 * std::min(in.half_y[p], in.half_y[q]);
-          if (face) intact.unite(p, q);
+  // The pairs are found in parallel over the bins, each thread keeping what it found; applied
+  // afterwards in thread order. The result does not depend on that order: a union's root is the
+  // set's smallest index, and attach() and the failed-link passes keep the nearest with ties to
+  // the smaller index.
+  struct Found {
+    std::vector<std::pair<std::int32_t, std::int32_t>> links, attach, failed;  // attach: (failed, intact)
+  };
+  std::vector<Found> found(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto bin_count = static_cast<long>(bins.count());
+#pragma omp parallel
+  {
+    Found& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 256)
+    for (long bl = 0; bl < bin_count; ++bl) {
+      const auto b = static_cast<std::size_t>(bl);
+      const auto m = bins.members(b);
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const std::int32_t p = m[i];
+        const double pax = f * in.half_x[p], pay = f * in.half_y[p];
+        for (std::size_t j = i + 1; j < m.size(); ++j) {
+          const std::int32_t q = m[j];
+          if (group(p) != group(q)) continue;
+          const double qax = f * in.half_x[q], qay = f * in.half_y[q];
+          const double cx = std::max(in.x[p] - pax, in.x[q] - qax), cy = std::max(in.y[p] - pay, in.y[q] - qay);
+          const double sx = std::min(in.x[p] + pax, in.x[q] + qax) - cx;
+          const double sy = std::min(in.y[p] + pay, in.y[q] + qay) - cy;
+          if (!(sx > 0 && sy > 0) || bins.bin_of(cx, cy) != b) continue;  // out of reach, or another bin's pair
+          const bool fp = failed(p), fq = failed(q);
+          if (fp && fq) {
+            mine.failed.emplace_back(p, q);
+          } else if (fp) {
+            mine.attach.emplace_back(p, q);
+          } else if (fq) {
+            mine.attach.emplace_back(q, p);
+          } else {
+            const double px = std::min(in.x[p] + in.half_x[p], in.x[q] + in.half_x[q]) -
+                              std::max(in.x[p] - in.half_x[p], in.x[q] - in.half_x[q]);
+            const double py = std::min(in.y[p] + in.half_y[p], in.y[q] + in.half_y[q]) -
+                              std::max(in.y[p] - in.half_y[p], in.y[q] - in.half_y[q]);
+            const bool face = px > share * 2 * std::min(in.half_x[p], in.half_x[q]) ||
+                              py > share * 2 * std::min(in.half_y[p], in.half_y[q]);
+            if (face) mine.links.emplace_back(p, q);
+          }
         }
       }
     }
+  }
+  for (const Found& mine : found) {
+    for (const auto& [p, q] : mine.links) intact.unite(p, q);
+    for (const auto& [p, q] : mine.attach) attach(p, q);
+    failed_pairs.insert(failed_pairs.end(), mine.failed.begin(), mine.failed.end());
   }
   // Failed particles out of direct reach join through failed neighbours, one layer per pass
   // (options.failed_links passes; Jacobi: each pass reads the previous one's attachments).

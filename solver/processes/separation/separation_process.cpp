@@ -45,12 +45,19 @@ std::vector<std::pair<std::int32_t, std::int32_t>> neighbouring_fragments(const 
       else if (first[n] != f) shared[n] = 1;
     });
   }
+  // (node, fragment) at the shared nodes; `first` now remembers the last fragment entered at
+  // each node, so a fragment's particles enter a node once per run of them, not once each
+  // (the sort below was 5.6 % of an EFP step at 0.1 cm).
   std::vector<std::pair<long, std::int32_t>> at_node;
+  std::fill(first.begin(), first.end(), -1);
   for (std::size_t p = 0; p < ps.size(); ++p) {
     const std::int32_t f = label[p];
     if (f < 0) continue;
     for_nodes(p, [&](long n) {
-      if (shared[n] && (at_node.empty() || at_node.back() != std::pair{n, f})) at_node.emplace_back(n, f);
+      if (shared[n] && first[n] != f) {
+        at_node.emplace_back(n, f);
+        first[n] = f;
+      }
     });
   }
   std::sort(at_node.begin(), at_node.end());
