@@ -241,12 +241,12 @@ std::array<double, 4> Region::bounds() const {
 
 namespace {
 
-/// The scene file parsed, with the --set overrides patched into its tree.
-toml::table parse_scene_file(const std::string& file, const std::vector<std::string>& overrides) {
-  if (!std::ifstream(file)) throw InputError(SourceLocation{file, 0, 0}, "cannot open scene file");
+/// The scene text parsed (`file` names it in errors), with the --set overrides patched into its tree.
+toml::table parse_scene_text(const std::string& text, const std::string& file,
+                             const std::vector<std::string>& overrides) {
   toml::table root;
   try {
-    root = toml::parse_file(file);
+    root = toml::parse(text, std::string_view(file));
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
     throw InputError(SourceLocation{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column)},
@@ -506,7 +506,15 @@ void read_monitors(Scene& s, const toml::table& root) {
 }  // namespace
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides) {
-  const toml::table root = parse_scene_file(file, overrides);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(SourceLocation{file, 0, 0}, "cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_scene_text(text.str(), file, overrides);
+}
+
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  const toml::table root = parse_scene_text(text, file, overrides);
   reject_unknown_blocks(root, file);
   Scene s;
   s.file = file;

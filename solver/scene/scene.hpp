@@ -104,6 +104,10 @@ struct Scene {
 /// Read and validate a scene. Throws InputError (FILE:LINE:COL: error: ...) on anything wrong.
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides);
 
+/// load_scene on text already in memory; `file` names it in errors and in the effective scene
+/// (load_scene reads the file and calls this; the fuzzer calls it directly).
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides);
+
 /// Markdown reference of every block and model, from the same key tables that validate scenes.
 std::string scene_reference_markdown();
 
