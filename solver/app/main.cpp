@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/fpe.hpp"
 #include "inchm_revision.hpp"
 #include "scene/scene.hpp"
 #include "sim/driver.hpp"
@@ -78,6 +79,11 @@ CommandLine parse(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  {  // INCHM_TRAP_FPE=1 (core/fpe.hpp): first, before OpenMP starts its threads
+    std::string command_line = "inchm";
+    for (int k = 1; k < argc; ++k) command_line += std::string(" ") + argv[k];
+    inchm::enable_fpe_traps_if_requested(command_line);
+  }
   if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
     std::cout << kUsage;
     return inchm::kExitOk;
