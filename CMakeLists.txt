@@ -25,7 +25,28 @@ add_custom_target(inchm_revision
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Reliability builds (docs/reliability.md); both off by default, the Release build is unchanged.
+#   -DINCHM_SANITIZE=ON  AddressSanitizer + UndefinedBehaviorSanitizer, any error fatal (scripts/sanitize)
+#   -DINCHM_FUZZ=ON      clang only: the sanitizers plus libFuzzer coverage, and the fuzz targets of
+#                        tests/fuzz (scripts/fuzz)
+option(INCHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(INCHM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(INCHM_SANITIZE OR INCHM_FUZZ)
+  set(INCHM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${INCHM_SANITIZERS} -g)
+  add_link_options(${INCHM_SANITIZERS})
+endif()
+if(INCHM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INCHM_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(solver)
 
 enable_testing()
 add_subdirectory(tests)
+if(INCHM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
