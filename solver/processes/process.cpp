@@ -1,5 +1,7 @@
 #include "processes/process.hpp"
 
+#include <cmath>
+
 #include "core/errors.hpp"
 
 namespace inchm {
@@ -23,7 +25,14 @@ const std::vector<double>& DumpReader::reals(const std::string& name, int compon
   if (snap_.components.at(name) != components)
     fail("dataset '" + name + "' has " + std::to_string(snap_.components.at(name)) + " components, expected " +
          std::to_string(components));
-  return it->second;
+  // A NaN or Inf in a state would run into the first stage (a cell index of NaN); a state
+  // that went bad is not a state to continue from.
+  const auto& values = it->second;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (!std::isfinite(values[k]))
+      fail("dataset '" + name + "' has a value that is not finite (" + std::to_string(values[k]) + ") at particle " +
+           std::to_string(k / static_cast<std::size_t>(components)));
+  return values;
 }
 
 void DumpReader::split(const std::string& name, const std::vector<std::vector<double>*>& arrays) const {

@@ -2,10 +2,13 @@
 // bit for bit, as the uninterrupted run (same binary, same thread count).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "io/snapshot.hpp"
 #include "sim/driver.hpp"
+#include "sim/restore.hpp"
 #include "support/scene_fixture.hpp"
 
 namespace inchm {
@@ -61,6 +64,63 @@ TEST(Restart, RejectsADumpWithoutTheLedger) {
     EXPECT_NE(std::string(e.what()).find("bad.h5"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("velocity"), std::string::npos) << e.what();
   }
+  fs::remove_all(dir);
+}
+
+/// The seeded state of `scene` written as an initial-state dump after `edit(position, half,
+/// energy, mass)` and restored: the InputError's message ("" if it restored).
+template <class Edit>
+std::string restore_edited(const scene::Scene& scene, const fs::path& dir, Edit&& edit) {
+  Simulation sim(scene);
+  seed_particles(sim);
+  const auto& ps = sim.particles;
+  const std::size_t n = ps.size();
+  std::vector<double> position(2 * n), velocity(2 * n), half(2 * n);
+  for (std::size_t p = 0; p < n; ++p) {
+    position[2 * p] = ps.x[p], position[2 * p + 1] = ps.y[p];
+    velocity[2 * p] = ps.u[p], velocity[2 * p + 1] = ps.w[p];
+    half[2 * p] = ps.half_x[p], half[2 * p + 1] = ps.half_y[p];
+  }
+  std::vector<double> energy = ps.energy, mass = ps.mass;
+  edit(position, half, energy, mass);
+  io::write_snapshot(dir / "state.h5", io::SnapshotAttributes{},
+                     {{"position", position.data(), n, 2, "cm"},
+                      {"velocity", velocity.data(), n, 2, "cm/us"},
+                      {"domain_half_width", half.data(), n, 2, "cm"},
+                      {"density", ps.density.data(), n, 1, "g/cm3"},
+                      {"specific_internal_energy", energy.data(), n, 1, "cm2/us2"},
+                      {"mass", mass.data(), n, 1, "g"},
+                      {"volume", ps.volume.data(), n, 1, "cm3"}},
+                     {{"material", ps.material.data(), n}});
+  Simulation restored(scene);
+  Baseline base;
+  try {
+    restore(restored, (dir / "state.h5").string(), base, false);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+using Values = std::vector<double>;
+
+/// Found by tests/fuzz (fuzz_snapshot): a dump with a NaN position was restored and ran into
+/// locate_particles, which cast NaN to a cell index (undefined behaviour). A non-finite value
+/// in any dataset a restore reads is bad input, named with the dataset and the particle.
+TEST(Restart, RejectsNonFiniteValues) {
+  const fs::path dir = fs::temp_directory_path() / ("inchm_restart_nan_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto scene = testing::scene_from_text(testing::colliding_box_scene("planar"));
+  EXPECT_EQ(restore_edited(scene, dir, [](Values&, Values&, Values&, Values&) {}), "");
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::string nan_position =
+      restore_edited(scene, dir, [](Values& x, Values&, Values&, Values&) { x.back() = std::nan(""); });
+  const std::string inf_energy = restore_edited(scene, dir, [&](Values&, Values&, Values& e, Values&) { e[0] = inf; });
+  const std::string inf_mass = restore_edited(scene, dir, [&](Values&, Values&, Values&, Values& m) { m[3] = inf; });
+  EXPECT_NE(nan_position.find("dataset 'position' has a value that is not finite"), std::string::npos) << nan_position;
+  EXPECT_NE(inf_energy.find("dataset 'specific_internal_energy' has a value that is not finite"), std::string::npos)
+      << inf_energy;
+  EXPECT_NE(inf_mass.find("dataset 'mass' has a value that is not finite"), std::string::npos) << inf_mass;
   fs::remove_all(dir);
 }
 
