@@ -27,8 +27,13 @@ constexpr int kMaxNodes1d = 4;
 namespace detail {
 
 /// floor() for x > -16 without a library call (particles never sit more than kGhost cells
-/// outside the grid, so the node coordinate is always > -16).
-inline int floor_near_grid(double x) { return static_cast<int>(x + 16.0) - 16; }
+/// outside the grid, so the node coordinate is always > -16). Any other x (a particle that
+/// left the grid, NaN) is first clamped to [-17, 5e8] (NaN to -17), so the cast stays defined
+/// and the result still lies off the grid, where locate_particles reports it.
+inline int floor_near_grid(double x) {
+  const double c = std::min(5.0e8, std::max(-17.0, x));  // std::max(-17, NaN) is -17
+  return static_cast<int>(c + 16.0) - 16;
+}
 
 /// The hat N(xi) = max(0, 1 - |xi|).
 inline double hat(double xi) { return std::max(0.0, 1.0 - std::abs(xi)); }
@@ -134,7 +139,7 @@ inline int radial_weights_1d(double yp, double l, double y0, double h, int& firs
   }
   // The node whose hat the domain leaves on its descending side, tail form: with u = 1 - t over
   // [u_r, u_l], int u (y_j + h (1 - u)) h du (no overlap when u_l <= 0).
-  const int tail = static_cast<int>(std::floor(left));
+  const int tail = detail::floor_near_grid(left);
   if (tail >= first && tail < first + count) {
     const double ul = 1.0 - (left - tail), ur = std::max(0.0, 1.0 - (right - tail));
     const double yt = y0 + tail * h;

@@ -1,6 +1,7 @@
 // Shape functions: partition of unity, zero gradient sum, linear reproduction, for both kinds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "shape/shape_functions.hpp"
@@ -65,6 +66,27 @@ TEST(ShapeFunctionsGimp, GradientMatchesFiniteDifferenceOfWeights) {
       };
       const int node = first + k;
       EXPECT_NEAR(dw[k], (at(fp, wp, node) - at(fm, wm, node)) / (2 * eps), 1e-5);
+    }
+  }
+}
+
+// A particle far off the grid or at NaN (a solution gone bad): the first node is computed
+// without undefined behaviour (the cast of NaN or 1e300 to int was; UBSan, found by
+// tests/fuzz) and lies off the grid, so locate_particles reports the particle as having left it.
+TEST(ShapeFunctions, FirstNodeOfAParticleOffTheGridIsDefined) {
+  for (ShapeKind kind : {ShapeKind::Gimp, ShapeKind::Linear}) {
+    for (double xp : {std::nan(""), 1e300, -1e300, 1e12, -1e12}) {
+      std::array<double, kMaxNodes1d> w, dw, wa;
+      int first = 0;
+      const int n = shape_weights_1d(kind, xp, 0.25, 0.0, 1.0, first, w, dw, true);
+      EXPECT_TRUE(first < -3 || first > 100'000'000) << xp << ": " << first;
+      EXPECT_GE(n, 0);
+      EXPECT_LE(n, kMaxNodes1d);
+      if (kind == ShapeKind::Gimp) {
+        const int m = radial_weights_1d(xp, 0.25, 0.0, 1.0, first, w, dw, wa);
+        EXPECT_TRUE(first < -3 || first > 100'000'000) << xp << ": " << first;
+        EXPECT_LE(m, kMaxNodes1d);
+      }
     }
   }
 }
