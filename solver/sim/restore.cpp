@@ -33,6 +33,17 @@ void restore_particles(Simulation& sim, const DumpReader& dump) {
   for (std::size_t p = 0; p < n; ++p)
     if (!(ps.mass[p] > 0 && ps.volume[p] > 0 && ps.density[p] > 0 && ps.half_x[p] > 0 && ps.half_y[p] > 0))
       dump.fail("particle " + std::to_string(p) + " has a non-positive mass, volume, density or domain");
+  // Every particle and its domain within the grid's reach (its ghost layers), as
+  // locate_particles requires of every step: the first stages and the processes' restore
+  // hooks index nodes from positions before any step could report a particle off the grid.
+  const Grid& g = sim.grid;
+  const double reach = Grid::kGhost * g.h();
+  for (std::size_t p = 0; p < n; ++p)
+    if (!(ps.x[p] - ps.half_x[p] >= g.x_min() - reach && ps.x[p] + ps.half_x[p] <= g.x_max() + reach &&
+          ps.y[p] - ps.half_y[p] >= g.y_min() - reach && ps.y[p] + ps.half_y[p] <= g.y_max() + reach))
+      dump.fail("particle " + std::to_string(p) + " at (" + std::to_string(ps.x[p]) + ", " + std::to_string(ps.y[p]) +
+                ") cm with half-widths (" + std::to_string(ps.half_x[p]) + ", " + std::to_string(ps.half_y[p]) +
+                ") reaches outside the grid and its " + std::to_string(Grid::kGhost) + " ghost cells");
   for (auto m : ps.material)
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       dump.fail("dump refers to material " + std::to_string(m) + " but the scene has " +

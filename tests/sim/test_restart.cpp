@@ -124,5 +124,20 @@ TEST(Restart, RejectsNonFiniteValues) {
   fs::remove_all(dir);
 }
 
+/// Found by tests/fuzz (fuzz_snapshot): a particle at x = -2e301 restored into a scene with
+/// [contact] fields = "fragments"; the separation process's restore hook cast its cell index to
+/// long (undefined behaviour). A particle whose domain reaches past the grid's ghost cells is bad input.
+TEST(Restart, RejectsParticlesOffTheGrid) {
+  const fs::path dir = fs::temp_directory_path() / ("inchm_restart_off_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto scene = testing::scene_from_text(testing::colliding_box_scene("planar"));
+  const std::string far = restore_edited(scene, dir, [](Values& x, Values&, Values&, Values&) { x[0] = -2e301; });
+  const std::string wide = restore_edited(scene, dir, [](Values&, Values& l, Values&, Values&) { l[1] = 1e6; });
+  EXPECT_NE(far.find("particle 0 at"), std::string::npos) << far;
+  EXPECT_NE(far.find("outside the grid"), std::string::npos) << far;
+  EXPECT_NE(wide.find("particle 0 at"), std::string::npos) << wide;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace inchm
