@@ -139,5 +139,52 @@ TEST(Restart, RejectsParticlesOffTheGrid) {
   fs::remove_all(dir);
 }
 
+/// Found by tests/fuzz (fuzz_snapshot): with [contact] fields = "fragments", the dataset 'body'
+/// (each particle's body index, stored as reals) was cast to int as read (1e300: undefined
+/// behaviour; -1 indexed before a vector). A value that is not a body index is bad input.
+TEST(Restart, RejectsABodyThatIsNotABodyIndex) {
+  const fs::path dir = fs::temp_directory_path() / ("inchm_restart_body_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto scene = scene::load_scene(INCHM_SOURCE_DIR "/tests/fuzz/scenes/solid.toml", {});
+  for (double bad : {-1.0, 0.5, 1e300, 0.0}) {
+    Simulation sim(scene);
+    seed_particles(sim);
+    const auto& ps = sim.particles;
+    const std::size_t n = ps.size();
+    std::vector<double> position(2 * n), velocity(2 * n), half(2 * n), body(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      position[2 * p] = ps.x[p], position[2 * p + 1] = ps.y[p];
+      velocity[2 * p] = ps.u[p], velocity[2 * p + 1] = ps.w[p];
+      half[2 * p] = ps.half_x[p], half[2 * p + 1] = ps.half_y[p];
+      body[p] = ps.field[p];
+    }
+    body[n - 1] = bad;
+    io::write_snapshot(dir / "state.h5", io::SnapshotAttributes{},
+                       {{"position", position.data(), n, 2, "cm"},
+                        {"velocity", velocity.data(), n, 2, "cm/us"},
+                        {"domain_half_width", half.data(), n, 2, "cm"},
+                        {"density", ps.density.data(), n, 1, "g/cm3"},
+                        {"specific_internal_energy", ps.energy.data(), n, 1, "cm2/us2"},
+                        {"mass", ps.mass.data(), n, 1, "g"},
+                        {"volume", ps.volume.data(), n, 1, "cm3"},
+                        {"body", body.data(), n, 1, "1"}},
+                       {{"material", ps.material.data(), n}, {"velocity_field", ps.field.data(), n}});
+    Simulation restored(scene);
+    Baseline base;
+    if (bad == 0.0) {  // a body index: restores
+      EXPECT_NO_THROW(restore(restored, (dir / "state.h5").string(), base, false));
+      continue;
+    }
+    try {
+      restore(restored, (dir / "state.h5").string(), base, false);
+      FAIL() << "expected an InputError for body " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("dataset 'body' has"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("expected a body index"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace inchm
