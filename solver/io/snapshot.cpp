@@ -327,6 +327,11 @@ class SnapshotReader {
       }
       if (!reference) reference.emplace(name, dims[0]);
       const std::size_t count = dims[0];
+      // Dimensions cost nothing to claim: a dataset never written (no storage) would be read
+      // as fill values into an allocation of whatever size it claims (found by fuzz_snapshot).
+      H5D_space_status_t stored = H5D_SPACE_STATUS_ERROR;
+      if (count > 0 && (H5Dget_space_status(object.get(), &stored) < 0 || stored == H5D_SPACE_STATUS_NOT_ALLOCATED))
+        fail(what + " claims " + std::to_string(count) + " entries but has no data stored");
 
       const H5T_class_t cls = H5Tget_class(type.get());
       if (cls == H5T_FLOAT) {

@@ -309,6 +309,29 @@ TEST_F(SnapshotIo, WideIntegersAreReadWhenTheyFit) {
   EXPECT_NE(read_error(file).find("'huge'"), std::string::npos);
 }
 
+// Found by fuzz_snapshot: a dataset claiming 2^40 entries and never written (a small file) was
+// read into an allocation of that size (here it would be 8 TiB of fill values). A dataset with
+// no data stored is bad input, the first in name order too (it sets the length the others
+// are compared with, so no length mismatch stops the read before its allocation).
+TEST_F(SnapshotIo, DatasetWithoutStoredDataIsInputError) {
+  const fs::path file = dir_ / "claims.h5";
+  const Sample sample(3);
+  write_snapshot(file, {}, sample.fields(), {});
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hsize_t dims[1] = {hsize_t{1} << 40};
+  const hid_t space = H5Screate_simple(1, dims, nullptr);
+  const hid_t set = H5Dcreate2(f, "a_first", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  H5Dclose(set);
+  H5Sclose(space);
+  H5Fclose(f);
+  EXPECT_LT(fs::file_size(file), 100'000u);
+  const std::string message = read_error(file);
+  EXPECT_NE(message.find("'a_first' claims 1099511627776 entries but has no data stored"), std::string::npos)
+      << message;
+}
+
 TEST_F(XdmfIndex, WritesWellFormedTemporalCollection) {
   std::vector<XdmfEntry> entries;
   entries.reserve(3);
