@@ -206,8 +206,9 @@ void write_edited(const std::uint8_t* data, std::size_t size) {
         if (f.name.empty() || f.name.find('/') != std::string::npos || f.name == ".") f.name = "y";
         break;
       case 5: {  // cut or lengthened
-        const std::size_t count = in.ConsumeIntegralInRange<std::size_t>(0, f.count + 4);
+        const std::size_t count = in.ConsumeIntegralInRange<std::size_t>(0, f.unwritten ? 8 : f.count + 4);
         f.count = count;
+        f.unwritten = false;
         f.values.resize(count * static_cast<std::size_t>(f.components), in.ConsumeBool() ? 0.0 : 1.0);
         if (in.ConsumeIntegralInRange<int>(0, 7) == 0) {  // huge, unwritten
           f.count = std::size_t{1} << in.ConsumeIntegralInRange<int>(20, 40);
