@@ -96,11 +96,16 @@ inline T radial_return(DeviatorOf<T>& s, std::type_identity_t<T> yield, std::typ
   const T y = select(yield < 0.0, T{} + 0.0, yield);  // max(Y, 0)
   const auto elastic = j <= (2.0 / 3.0) * y * y;
   const T norm = lane_sqrt(j), target = std::sqrt(2.0 / 3.0) * y;
-  const T k = select(elastic, T{} + 1.0, target / norm);  // exactly 1 inside: S unchanged
+  // Both branches of a select are computed; the divisors of the branch not taken are 1, so an
+  // unstressed particle (norm 0) or a zero shear modulus makes no 0/0 or x/0 that is thrown
+  // away (it would raise the flag INCHM_TRAP_FPE traps). Where a quotient is used, the bits are the same.
+  const T k = select(elastic, T{} + 1.0, target / select(elastic, T{} + 1.0, norm));  // exactly 1 inside
   s.xx *= k;
   s.yy *= k;
   s.xy *= k;
-  const T increment = select(shear > 0.0, (norm - target) / (std::sqrt(6.0) * shear), T{} + 0.0);
+  const auto has_shear = shear > 0.0;
+  const T increment =
+      select(has_shear, (norm - target) / (std::sqrt(6.0) * select(has_shear, shear, T{} + 1.0)), T{} + 0.0);
   return select(elastic, T{} + 0.0, increment);
 }
 

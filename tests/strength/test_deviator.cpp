@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cfenv>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -150,6 +151,25 @@ TEST(DeviatorUpdate, RadialReturnScalesOntoTheSurfaceAndCountsThePlasticStrain) 
   Deviator fluid{0.01, 0.02, 0.0};  // Y = 0: no deviator at all
   radial_return(fluid, 0.0, g);
   EXPECT_EQ(squared_norm(fluid), 0.0);
+}
+
+// Found by scripts/fpe_check (INCHM_TRAP_FPE=1): every solid scene trapped a division by zero
+// in the first step, the radial return's Y/|S| of an unstressed particle, computed and thrown
+// away by select(). The return of an unstressed particle, or with zero shear modulus, raises
+// no floating-point flag, one lane or two.
+TEST(DeviatorUpdate, RadialReturnOfAnUnstressedParticleRaisesNoFlag) {
+  volatile double none = 0.0, g = 0.8, y = kYield;  // run time values: nothing folded at compile time
+  std::feclearexcept(FE_ALL_EXCEPT);
+  Deviator zero{none, none, none};
+  EXPECT_EQ(radial_return(zero, y, g), 0.0);
+  Deviator plastic{0.02, -0.005, 0.01};
+  EXPECT_EQ(radial_return(plastic, y, none), 0.0);  // no shear modulus: no plastic strain counted
+  DeviatorOf<Pair> pair{Pair{none, 0.02}, Pair{none, -0.005}, Pair{none, 0.01}};
+  volatile double kept = radial_return(pair, Pair{y, y}, Pair{g, none})[1] + pair.xx[0] + pair.xx[1];
+  EXPECT_FALSE(std::fetestexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW));
+  EXPECT_EQ(zero.xx, 0.0);
+  EXPECT_EQ(pair.xx[0], 0.0);
+  EXPECT_TRUE(std::isfinite(kept));
 }
 
 TEST(DeviatorUpdate, TwoLanesGiveTheBitsOfOneParticleAtATime) {
