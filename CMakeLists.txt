@@ -35,6 +35,13 @@ if(INCHM_SANITIZE OR INCHM_FUZZ)
   set(INCHM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${INCHM_SANITIZERS} -g)
   add_link_options(${INCHM_SANITIZERS})
+  # These builds also test the floating-point flags (INCHM_TRAP_FPE, tests/strength): clang's
+  # default model assumes no trapping and may compute both arms of a select (it turned
+  # x / select(c, 1, y) into select(c, x, x / y), a division by zero the source avoids); maytrap
+  # forbids that. gcc's default (-ftrapping-math) already does.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-ffp-exception-behavior=maytrap)
+  endif()
 endif()
 if(INCHM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
