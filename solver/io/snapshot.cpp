@@ -254,11 +254,7 @@ class SnapshotReader {
   }
 
   void verify(Snapshot& snapshot, const std::string& stored) const {
-    std::map<std::string, Values<double>> reals;
-    std::map<std::string, Values<std::int32_t>> ints;
-    for (const auto& [name, v] : snapshot.real_fields) reals[name] = {v.data(), v.size()};
-    for (const auto& [name, v] : snapshot.int_fields) ints[name] = {v.data(), v.size()};
-    const std::string computed = contents_checksum(snapshot.attributes, reals, ints);
+    const std::string computed = snapshot_checksum(snapshot);
     if (computed != stored)
       fail("checksum mismatch: the file says " + stored + ", its contents give " + computed +
            " (the file is corrupt or was changed after it was written)");
@@ -389,6 +385,11 @@ class SnapshotReader {
       }
       if (!reference) reference.emplace(name, dims[0]);
       const std::size_t count = dims[0];
+      // Dimensions cost nothing to claim: a dataset never written (no storage) would be read
+      // as fill values into an allocation of whatever size it claims (found by fuzz_snapshot).
+      H5D_space_status_t stored = H5D_SPACE_STATUS_ERROR;
+      if (count > 0 && (H5Dget_space_status(object.get(), &stored) < 0 || stored == H5D_SPACE_STATUS_NOT_ALLOCATED))
+        fail(what + " claims " + std::to_string(count) + " entries but has no data stored");
 
       const H5T_class_t cls = H5Tget_class(type.get());
       if (cls == H5T_FLOAT) {
@@ -460,6 +461,14 @@ void write_snapshot(const fs::path& file, const SnapshotAttributes& attributes, 
     fs::remove(tmp, ignored);
     throw;
   }
+}
+
+std::string snapshot_checksum(const Snapshot& snapshot) {
+  std::map<std::string, Values<double>> reals;
+  std::map<std::string, Values<std::int32_t>> ints;
+  for (const auto& [name, v] : snapshot.real_fields) reals[name] = {v.data(), v.size()};
+  for (const auto& [name, v] : snapshot.int_fields) ints[name] = {v.data(), v.size()};
+  return contents_checksum(snapshot.attributes, reals, ints);
 }
 
 Snapshot read_snapshot(const fs::path& file) {

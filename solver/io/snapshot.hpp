@@ -74,4 +74,8 @@ struct Snapshot {
 /// four standard ones land in `numbers`/`strings`; a missing "unit_system" reads as "" (unknown).
 Snapshot read_snapshot(const std::filesystem::path& file);
 
+/// The checksum of a snapshot's contents as the reader computes it (attribute "checksum"), for
+/// tools that write a dump another way (the fuzzer's edited dumps).
+std::string snapshot_checksum(const Snapshot& snapshot);
+
 }  // namespace inchm::io
