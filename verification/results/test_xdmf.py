@@ -132,6 +132,10 @@ def test_paraview_default_reader_renders_the_particles(run, tmp_path):
             pytest.skip("no DISPLAY and no xvfb-run (package xvfb) for ParaView's X rendering")
         command = [xvfb, "-a", "-s", "-screen 0 1024x768x24"] + command
     proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if proc.returncode != 0 and "bad X server connection" in proc.stderr:
+        # The virtual X server was not up in time (seen once on a loaded machine: the same test
+        # passed alone at once): the rendering was never tried, so try once more.
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     out = proc.stdout
     n = run.last().particles
