@@ -599,8 +599,11 @@ Coverage body_coverage(const Scene& s, const BodySetting& body) {
   const double j_lo = std::floor((box[2] - s.y_min) / h), j_hi = std::ceil((box[3] - s.y_min) / h);
   Coverage c;
   c.outside = (i_lo < 0 && !mx0) || (i_hi > s.cells_x && !mx1) || (j_lo < 0 && !my0) || (j_hi > s.cells_y && !my1);
+  // Counted one by one only while the box's lattice is at most a few times the grid's (what
+  // seeding visits anyway): a polygon with one vertex 100 grids away made the count 41 M points,
+  // 1.6 s in Release and a libFuzzer timeout (22 s) under the sanitizers.
   const double points = (i_hi - i_lo) * (j_hi - j_lo) * n * n;
-  const bool countable = points <= 5e7;
+  const bool countable = points <= 4.0 * s.cells_x * s.cells_y * n * n + 1e5;
   auto clamp = [&](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, double(lo), double(hi))); };
   const int i0 = countable ? static_cast<int>(i_lo) : clamp(i_lo, 0, s.cells_x);
   const int i1 = countable ? static_cast<int>(i_hi) : clamp(i_hi, 0, s.cells_x);
