@@ -12,6 +12,7 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.hpp"
 #include "inchm_revision.hpp"
@@ -200,7 +201,7 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
 class TimeLoop {
  public:
   TimeLoop(const scene::Scene& scene, Simulation& sim, OutputFolder& out, Monitors& monitors, const Baseline& base,
-           bool quiet)
+           std::vector<Event> events, bool quiet)
       : scene_(scene),
         sim_(sim),
         out_(out),
@@ -210,7 +211,7 @@ class TimeLoop {
         stage_seconds_(sim.plan.size(), 0.0),
         times_(output_times(scene, sim.time)),
         outputs_(times_),
-        events_(scene_events(sim)),
+        events_(std::move(events)),
         done_(events_.size(), false) {
     // The loop lands on event times exactly, as on output times.
     for (const auto& e : events_)
@@ -462,20 +463,20 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   Simulation sim(scene, options.processes ? *options.processes : process_registry());
   Baseline base;
   const bool restart = !options.restart_file.empty();
-  std::vector<std::string> warnings;  // the scene's (printed when it was read), then the restart's
-  if (restart) warnings = restore(sim, options.restart_file, base, true);
+  std::vector<std::string> restart_warnings;
+  if (restart) restart_warnings = restore(sim, options.restart_file, base, true);
   else if (!options.initial_state.empty()) restore(sim, options.initial_state, base, false);
   else seed_particles(sim);
   if (!restart) base = baseline_of(sim);
   // Monitors measure from the state this run starts from (a restart starts them afresh).
-  (void)scene_events(sim);  // [[events]] checked against the simulation before anything is written
+  auto events = scene_events(sim);  // [[events]] checked against the simulation before anything is written
   auto monitors = make_monitors(scene, sim);
   for (auto& m : monitors) m->start(sim);
 
   make_output_folder(options);
   OutputFolder out(options.out_dir, sim);
   write_effective_scene(scene, sim, options, threads, out.dir());
-  TimeLoop loop(scene, sim, out, monitors, base, options.quiet);
+  TimeLoop loop(scene, sim, out, monitors, base, std::move(events), options.quiet);
   if (!options.quiet)
     std::cerr << "inchm: " << scene.file << ", " << sim.particles.size() << " particles, " << threads
               << " thread(s)\nstep plan:\n"
@@ -483,10 +484,13 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   const long first_step = sim.step;
   // A run killed outright (SIGKILL, power loss) leaves this "running" summary: the pid tells a
   // reader whether the process is still there.
-  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, warnings};
-  for (const auto& w : warnings) std::cerr << "inchm: warning: " << w << "\n";
-  for (auto w = scene.warnings.rbegin(); w != scene.warnings.rend(); ++w)
-    report.warnings.insert(report.warnings.begin(), w->text());
+  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, {}};
+  // The scene's warnings (printed when it was read), then the restart's (printed here).
+  for (const auto& w : scene.warnings) report.warnings.push_back(w.text());
+  for (const auto& w : restart_warnings) {
+    std::cerr << "inchm: warning: " << w << "\n";
+    report.warnings.push_back(w);
+  }
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
 
   const auto wall_start = Clock::now();

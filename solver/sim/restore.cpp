@@ -36,17 +36,27 @@ void restore_particles(Simulation& sim, const DumpReader& dump) {
   for (std::size_t p = 0; p < n; ++p)
     if (!(ps.mass[p] > 0 && ps.volume[p] > 0 && ps.density[p] > 0 && ps.half_x[p] > 0 && ps.half_y[p] > 0))
       dump.fail("particle " + std::to_string(p) + " has a non-positive mass, volume, density or domain");
-  // Every particle and its domain within the grid's reach (its ghost layers), as
-  // locate_particles requires of every step: the first stages and the processes' restore
-  // hooks index nodes from positions before any step could report a particle off the grid.
+  // Every particle on this scene's grid (a restart may bring a new grid) and its domain within
+  // the grid's reach (its ghost layers), as locate_particles requires of every step: the first
+  // stages and the processes' restore hooks index nodes from positions before any step could
+  // report a particle off the grid.
   const Grid& g = sim.grid;
   const double reach = Grid::kGhost * g.h();
+  auto off_grid = [&](std::size_t p) {
+    return !(ps.x[p] >= g.x_min() && ps.x[p] <= g.x_max() && ps.y[p] >= g.y_min() && ps.y[p] <= g.y_max() &&
+             ps.x[p] - ps.half_x[p] >= g.x_min() - reach && ps.x[p] + ps.half_x[p] <= g.x_max() + reach &&
+             ps.y[p] - ps.half_y[p] >= g.y_min() - reach && ps.y[p] + ps.half_y[p] <= g.y_max() + reach);
+  };
+  std::size_t off = 0, first = n;
   for (std::size_t p = 0; p < n; ++p)
-    if (!(ps.x[p] - ps.half_x[p] >= g.x_min() - reach && ps.x[p] + ps.half_x[p] <= g.x_max() + reach &&
-          ps.y[p] - ps.half_y[p] >= g.y_min() - reach && ps.y[p] + ps.half_y[p] <= g.y_max() + reach))
-      dump.fail("particle " + std::to_string(p) + " at (" + std::to_string(ps.x[p]) + ", " + std::to_string(ps.y[p]) +
-                ") cm with half-widths (" + std::to_string(ps.half_x[p]) + ", " + std::to_string(ps.half_y[p]) +
-                ") reaches outside the grid and its " + std::to_string(Grid::kGhost) + " ghost cells");
+    if (off_grid(p)) first = std::min(first, p), ++off;
+  if (off)
+    dump.fail(std::to_string(off) + " of " + std::to_string(n) + " particles lie outside the grid (x " +
+              std::to_string(g.x_min()) + " .. " + std::to_string(g.x_max()) + ", y " + std::to_string(g.y_min()) +
+              " .. " + std::to_string(g.y_max()) + " cm) or reach past its " + std::to_string(Grid::kGhost) +
+              " ghost cells, the first: particle " + std::to_string(first) + " at (" + std::to_string(ps.x[first]) +
+              ", " + std::to_string(ps.y[first]) + ") cm with half-widths (" + std::to_string(ps.half_x[first]) + ", " +
+              std::to_string(ps.half_y[first]) + ") cm");
   for (auto m : ps.material)
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       dump.fail("dump refers to material " + std::to_string(m) + " but the scene has " +
@@ -97,19 +107,6 @@ std::vector<std::string> restart_notes(const Simulation& sim, const io::Snapshot
   return notes;
 }
 
-/// After a grid change on restart every particle must still lie inside the grid.
-void check_inside_grid(const Simulation& sim, const DumpReader& dump) {
-  const auto& s = sim.scene();
-  const auto& ps = sim.particles;
-  std::size_t outside = 0;
-  for (std::size_t p = 0; p < ps.size(); ++p)
-    if (!(ps.x[p] >= s.x_min && ps.x[p] <= s.x_max && ps.y[p] >= s.y_min && ps.y[p] <= s.y_max)) ++outside;
-  if (outside)
-    dump.fail(std::to_string(outside) + " of " + std::to_string(ps.size()) +
-              " particles of the dump lie outside this scene's grid (x " + std::to_string(s.x_min) + " .. " +
-              std::to_string(s.x_max) + ", y " + std::to_string(s.y_min) + " .. " + std::to_string(s.y_max) + " cm)");
-}
-
 std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
   const io::Snapshot snap = io::read_snapshot(file);
   const DumpReader dump(snap, file, restart);
@@ -122,7 +119,6 @@ std::vector<std::string> restore(Simulation& sim, const std::string& file, Basel
   std::vector<std::string> notes;
   if (restart) notes = restart_notes(sim, snap, dump, file);
   restore_particles(sim, dump);
-  check_inside_grid(sim, dump);
   for (const auto& p : sim.processes) p->read_fields(sim, dump);
   sim.particles.resize(sim.particles.size());  // work arrays
   sim.time = snap.attributes.time;

@@ -196,7 +196,8 @@ TEST(Balance, AxisymmetricMomentumErrorIsTheAxialResidualAlone) {
   now.momentum_y = 3.5;
   const Balance planar = balance(now, l, base, false);
   const Balance axi = balance(now, l, base, true);
-  EXPECT_DOUBLE_EQ(axi.momentum_error, 3e-13 + 2.0 - 2.0);
+  EXPECT_EQ(axi.momentum_residual_x, now.momentum_x - base.momentum_x);  // no ledger terms booked
+  EXPECT_EQ(axi.momentum_error, std::abs(axi.momentum_residual_x));
   EXPECT_NEAR(planar.momentum_error, 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(axi.momentum_residual_y, 0.5);
   EXPECT_EQ(axi.momentum_residual_x, planar.momentum_residual_x);

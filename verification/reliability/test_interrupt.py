@@ -226,11 +226,10 @@ def test_a_restart_with_another_thread_count_says_it_is_not_bit_for_bit(tmp_path
     assert any("not bit for bit" in w for w in read_summary(tmp_path / "two")["warnings"])
 
 
-@pytest.mark.parametrize("x_max", ["0.25", "0.4921875"], ids=["far", "just"])
+@pytest.mark.parametrize("x_max", ["0.25", "0.4921875"], ids=["far", "just"])  # past the ghosts / one cell in
 def test_a_restart_grid_that_leaves_particles_outside_is_refused(tmp_path, x_max):
     dump = _a_dump(tmp_path)
     proc = run_inchm(SCENE, tmp_path / "small", sets=[f"grid.x_max={x_max}"], extra_args=["--restart", str(dump)],
                      timeout=60)
     assert proc.returncode == 2, proc.stderr
-    # Far outside: the dump reader's ghost-cell check says so first; just outside: the restart's.
-    assert "lie outside this scene's grid" in proc.stderr or "reaches outside the grid" in proc.stderr
+    assert "particles lie outside the grid" in proc.stderr
