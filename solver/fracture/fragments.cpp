@@ -22,7 +22,9 @@ constexpr std::int32_t kNone = -1;
 /// sets and their roots depend on the links only, not on the order they were found in.
 class DisjointSets {
  public:
-  explicit DisjointSets(std::size_t n) : parent_(n) {
+  /// Over the storage `parent` (resized to n; a workspace's, reused between searches).
+  DisjointSets(std::vector<std::int32_t>& parent, std::size_t n) : parent_(parent) {
+    parent_.resize(n);
     for (std::size_t p = 0; p < n; ++p) parent_[p] = static_cast<std::int32_t>(p);
   }
   std::int32_t find(std::int32_t p) {
@@ -41,14 +43,16 @@ class DisjointSets {
   }
 
  private:
-  std::vector<std::int32_t> parent_;
+  std::vector<std::int32_t>& parent_;
 };
 
 /// Uniform bins over the scaled domains; each particle is entered in every bin its scaled
 /// domain covers (counting sort, particles in index order within a bin).
 class Bins {
  public:
-  Bins(const FragmentInput& in, const std::vector<std::uint8_t>& active, double factor) {
+  /// Over the workspace's bin arrays (reused between searches).
+  Bins(const FragmentInput& in, const std::vector<std::uint8_t>& active, double factor, FragmentWorkspace& work)
+      : start_(work.bin_start), members_(work.bin_members) {
     const std::size_t n = in.x.size();
     double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
     double sum_x = 0, sum_y = 0;
@@ -64,7 +68,11 @@ class Bins {
       sum_y += 2 * ay;
       ++count;
     }
-    if (count == 0) return;
+    if (count == 0) {
+      start_.assign(1, 0);
+      members_.clear();
+      return;
+    }
     x0_ = x0;
     y0_ = y0;
     bx_ = sum_x / static_cast<double>(count);
@@ -94,7 +102,8 @@ class Bins {
       if (active[p]) each_bin(p, [&](std::size_t b) { ++start_[b + 1]; });
     for (std::size_t b = 0; b < nx_ * ny_; ++b) start_[b + 1] += start_[b];
     members_.resize(start_.back());
-    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    std::vector<std::size_t>& fill = work.bin_fill;
+    fill.assign(start_.begin(), start_.end() - 1);
     for (std::size_t p = 0; p < n; ++p)
       if (active[p]) each_bin(p, [&](std::size_t b) { members_[fill[b]++] = static_cast<std::int32_t>(p); });
   }
@@ -115,8 +124,8 @@ class Bins {
   }
   double x0_ = 0, y0_ = 0, bx_ = 1, by_ = 1;
   std::size_t nx_ = 0, ny_ = 0;
-  std::vector<std::size_t> start_;
-  std::vector<std::int32_t> members_;
+  std::vector<std::size_t>& start_;
+  std::vector<std::int32_t>& members_;
 };
 
 void check_input(const FragmentInput& in, const FragmentOptions& o) {
@@ -135,21 +144,32 @@ void check_input(const FragmentInput& in, const FragmentOptions& o) {
 }  // namespace
 
 Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options) {
+  FragmentWorkspace work;
+  Fragments out;
+  find_fragments(in, options, work, out);
+  return out;
+}
+
+void find_fragments(const FragmentInput& in, const FragmentOptions& options, FragmentWorkspace& work, Fragments& out) {
   check_input(in, options);
   const std::size_t n = in.x.size();
   const double f = options.linking_factor, share = options.face_share;
   auto group = [&](std::size_t p) { return in.group.empty() ? 0 : in.group[p]; };
   auto failed = [&](std::size_t p) { return !in.failed.empty() && in.failed[p] != 0; };
-  std::vector<std::uint8_t> active(n);
+  std::vector<std::uint8_t>& active = work.active;
+  active.resize(n);
   for (std::size_t p = 0; p < n; ++p) active[p] = group(p) >= 0;
 
   // Pairs within reach, each once: in the bin holding the lower-left corner of the overlap of
   // their scaled domains (a corner inside both domains, so both are entered in that bin).
-  const Bins bins(in, active, f);
-  DisjointSets intact(n), dust(n);
-  std::vector<std::int32_t> nearest(n, kNone);  // failed particle -> nearest intact one in reach
-  std::vector<double> nearest_d2(n, std::numeric_limits<double>::max());
-  std::vector<std::pair<std::int32_t, std::int32_t>> failed_pairs;
+  const Bins bins(in, active, f, work);
+  DisjointSets intact(work.intact_parent, n), dust(work.dust_parent, n);
+  std::vector<std::int32_t>& nearest = work.nearest;  // failed particle -> nearest intact one in reach
+  nearest.assign(n, kNone);
+  std::vector<double>& nearest_d2 = work.nearest_d2;
+  nearest_d2.assign(n, std::numeric_limits<double>::max());
+  auto& failed_pairs = work.failed_pairs;
+  failed_pairs.clear();
   auto attach = [&](std::int32_t p, std::int32_t q) {  // p failed, q intact
     const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
     if (d2 < nearest_d2[p] || (d2 == nearest_d2[p] && q < nearest[p])) {
@@ -158,18 +178,30 @@ Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options
     }
   };
   // The pairs are found in parallel over the bins, each thread keeping what it found; applied
-  // afterwards in thread order. The result does not depend on that order: a union's root is the
-  // set's smallest index, and attach() and the failed-link passes keep the nearest with ties to
-  // the smaller index.
-  struct Found {
-    std::vector<std::pair<std::int32_t, std::int32_t>> links, attach, failed;  // attach: (failed, intact)
-  };
-  std::vector<Found> found(static_cast<std::size_t>(omp_get_max_threads()));
+  // afterwards in thread order. Round-robin blocks of 64 bins (static): balanced, and a
+  // thread's share, so the capacity its lists keep between searches, does not depend on the
+  // machine's load (a dynamic schedule let one thread's lists outgrow their room under load;
+  // 1-2 % slower on two threads than dynamic, EFP 4.2 at 0.1 cm). The result does not depend on that order: a union's
+  // root is the set's smallest index, and attach() and the failed-link passes keep the nearest with ties to the smaller
+  // index.
+  using Found = FragmentWorkspace::Found;
+  std::vector<Found>& found = work.found;
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (found.size() < threads) found.resize(threads);
+  // Room for a crack front's worth of pairs from the start (n / 8 each, a few bytes a
+  // particle), so the lists do not double their way up from nothing inside the first steps of
+  // fracture; beyond it they grow, and keep what they grew to.
+  const std::size_t room = n / 8 + 64;
+  for (Found& mine : found) {
+    mine.links.clear(), mine.attach.clear(), mine.failed.clear();
+    mine.links.reserve(room), mine.attach.reserve(room), mine.failed.reserve(room);
+  }
+  failed_pairs.reserve(room);
   const auto bin_count = static_cast<long>(bins.count());
 #pragma omp parallel
   {
     Found& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(static, 64)
     for (long bl = 0; bl < bin_count; ++bl) {
       const auto b = static_cast<std::size_t>(bl);
       const auto m = bins.members(b);
@@ -212,8 +244,10 @@ Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options
   // Failed particles out of direct reach join through failed neighbours, one layer per pass
   // (options.failed_links passes; Jacobi: each pass reads the previous one's attachments).
   for (int pass = 0; pass < options.failed_links; ++pass) {
-    std::vector<std::int32_t> via(n, kNone);  // the attached failed neighbour it joins through
-    std::vector<double> via_d2(n, std::numeric_limits<double>::max());
+    std::vector<std::int32_t>& via = work.via;  // the attached failed neighbour it joins through
+    via.assign(n, kNone);
+    std::vector<double>& via_d2 = work.via_d2;
+    via_d2.assign(n, std::numeric_limits<double>::max());
     auto offer = [&](std::int32_t p, std::int32_t q) {  // p unattached, q attached
       const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
       if (d2 < via_d2[p] || (d2 == via_d2[p] && q < via[p])) via_d2[p] = d2, via[p] = q;
@@ -233,9 +267,11 @@ Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options
 
   // Dense labels in order of each fragment's smallest particle index. Roots are particle
   // indices: intact roots and dust roots never coincide (one is intact, the other failed).
-  Fragments out;
   out.label.assign(n, kNone);
-  std::vector<std::int32_t> label_of_root(n, kNone);
+  out.fragments.clear();
+  out.fragments.reserve(n / 64 + 64);
+  std::vector<std::int32_t>& label_of_root = work.label_of_root;
+  label_of_root.assign(n, kNone);
   for (std::size_t p = 0; p < n; ++p) {
     if (!active[p]) continue;
     const auto pi = static_cast<std::int32_t>(p);
@@ -274,7 +310,6 @@ Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options
     s.u /= s.mass;
     s.w /= s.mass;
   }
-  return out;
 }
 
 FragmentInput fragment_input(const ParticleStore& ps, std::span<const std::int32_t> group,
@@ -283,9 +318,14 @@ FragmentInput fragment_input(const ParticleStore& ps, std::span<const std::int32
 }
 
 std::vector<std::uint8_t> failed_from_damage(std::span<const double> damage) {
-  std::vector<std::uint8_t> out(damage.size());
-  for (std::size_t p = 0; p < damage.size(); ++p) out[p] = damage[p] >= 1.0 ? 1 : 0;
+  std::vector<std::uint8_t> out;
+  failed_from_damage(damage, out);
   return out;
+}
+
+void failed_from_damage(std::span<const double> damage, std::vector<std::uint8_t>& out) {
+  out.resize(damage.size());
+  for (std::size_t p = 0; p < damage.size(); ++p) out[p] = damage[p] >= 1.0 ? 1 : 0;
 }
 
 }  // namespace inchm

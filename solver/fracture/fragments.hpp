@@ -51,6 +51,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace inchm {
@@ -101,6 +102,25 @@ struct Fragments {
 /// std::invalid_argument when the arrays differ in length or the options are out of range.
 Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options = {});
 
+/// The search's working arrays, kept between searches so that a search inside the time step
+/// allocates nothing once they have grown to the run's size (tests/sim/test_no_allocation.cpp).
+struct FragmentWorkspace {
+  std::vector<std::uint8_t> active;
+  std::vector<std::int32_t> intact_parent, dust_parent, nearest, via, label_of_root;
+  std::vector<double> nearest_d2, via_d2;
+  std::vector<std::pair<std::int32_t, std::int32_t>> failed_pairs;
+  std::vector<std::size_t> bin_start, bin_fill;
+  std::vector<std::int32_t> bin_members;
+  /// What one thread found over its bins: links, (failed, intact) attachments, failed pairs.
+  struct alignas(64) Found {  // one cache line each: the threads append to their own
+    std::vector<std::pair<std::int32_t, std::int32_t>> links, attach, failed;
+  };
+  std::vector<Found> found;
+};
+
+/// find_fragments into `out` (overwritten), with the working arrays of `work`: the same result.
+void find_fragments(const FragmentInput& in, const FragmentOptions& options, FragmentWorkspace& work, Fragments& out);
+
 /// The particle store's arrays as a FragmentInput (group and failed given by the caller; the
 /// spans refer to `ps`, `group` and `failed`, which must outlive the input).
 FragmentInput fragment_input(const ParticleStore& ps, std::span<const std::int32_t> group,
@@ -109,5 +129,7 @@ FragmentInput fragment_input(const ParticleStore& ps, std::span<const std::int32
 /// failed[p] = damage[p] >= 1 (the fracture process's damage field); an empty damage (a scene
 /// without fracture) gives an empty vector (no particle failed).
 std::vector<std::uint8_t> failed_from_damage(std::span<const double> damage);
+/// The same into `out` (resized to the particle count).
+void failed_from_damage(std::span<const double> damage, std::vector<std::uint8_t>& out);
 
 }  // namespace inchm

@@ -1,11 +1,15 @@
 #include "grid/grid.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace inchm {
 
 Grid::Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int fields)
     : x_min_(x_min), y_min_(y_min), h_(h), cells_x_(cells_x), cells_y_(cells_y), fields_(fields) {
+  // The scene allows at most 64 bodies and fields ([contact], max_fields); stages keep their
+  // per-field scratch in arrays of this size.
+  if (fields_ < 1 || fields_ > kMaxFields) throw std::logic_error("Grid: fields must be 1 to 64");
   const std::size_t n = node_count();
   for (auto* f : {&mass, &velocity_x, &velocity_y, &force_x, &force_y, &half_x, &half_y, &delta_x, &delta_y})
     f->assign(n, 0.0);
@@ -17,10 +21,11 @@ Grid::Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int f
     contact_mass.assign(layer_size(), 0.0);
     contact_touching.assign(layer_size(), 0);
   }
+  active_.reserve(kMaxFields);  // at most one range per field: set_active never allocates
   active_ = {{0, n}};
 }
 
-void Grid::set_active(std::vector<NodeRange> ranges) {
+void Grid::set_active(std::span<const NodeRange> ranges) {
   // Zero [a, b) wherever it is not in the new ranges (both lists are sorted and disjoint).
   auto zero = [&](std::size_t a, std::size_t b) {
     for (auto* f : {&mass, &velocity_x, &velocity_y, &force_x, &force_y, &half_x, &half_y, &delta_x, &delta_y,
@@ -40,7 +45,7 @@ void Grid::set_active(std::vector<NodeRange> ranges) {
     }
     if (at < old.end) zero(at, old.end);
   }
-  active_ = std::move(ranges);
+  active_.assign(ranges.begin(), ranges.end());
 }
 
 }  // namespace inchm

@@ -25,6 +25,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace inchm {
@@ -62,8 +63,10 @@ class Grid {
   /// The node ranges node loops visit this step, sorted, disjoint, at most one per field.
   const std::vector<NodeRange>& active() const { return active_; }
   /// Make `ranges` (sorted, disjoint) the active nodes, zeroing every node array where a node
-  /// leaves them.
-  void set_active(std::vector<NodeRange> ranges);
+  /// leaves them (copied into storage the grid keeps: no allocation once it has the size).
+  void set_active(std::span<const NodeRange> ranges);
+  /// The most velocity fields a grid may have (the separation's max_fields limit).
+  static constexpr int kMaxFields = 64;
 
   /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
   std::size_t index(int i, int j) const {

@@ -128,12 +128,39 @@ void for_active_nodes(const Grid& g, Fn&& fn) {
   }
 }
 
+/// Per-thread partial sums of K quantities, summed in thread order. Held on the stack for up
+/// to 64 threads (no heap allocation inside a step; tests/sim/test_no_allocation.cpp), on the
+/// heap beyond.
+template <int K>
+class ThreadPartials {
+ public:
+  explicit ThreadPartials(int threads) : threads_(static_cast<std::size_t>(threads)) {
+    if (threads_ > kInline) heap_.assign(threads_, std::array<double, K>{});
+    data_ = threads_ > kInline ? heap_.data() : inline_.data();
+  }
+  std::array<double, K>& operator[](std::size_t t) { return data_[t]; }
+  /// The sum over every thread's entry, in thread order (entries of idle threads are zero).
+  std::array<double, K> total() const {
+    std::array<double, K> sum{};
+    for (std::size_t t = 0; t < threads_; ++t)
+      for (int k = 0; k < K; ++k) sum[k] += data_[t][k];
+    return sum;
+  }
+
+ private:
+  static constexpr std::size_t kInline = 64;
+  std::size_t threads_;
+  std::array<std::array<double, K>, kInline> inline_{};
+  std::vector<std::array<double, K>> heap_;
+  std::array<double, K>* data_;
+};
+
 /// Sum K quantities over a loop: kernel(i, std::array<double, K>& acc). Deterministic for a
 /// given thread count.
 template <int K, class Kernel>
 std::array<double, K> parallel_sums(std::size_t count, Kernel&& kernel) {
   const int threads = omp_get_max_threads();
-  std::vector<std::array<double, K>> partial(static_cast<std::size_t>(threads), std::array<double, K>{});
+  ThreadPartials<K> partial(threads);
 #pragma omp parallel num_threads(threads)
   {
     // A local accumulator (not the shared vector's element) so the compiler can keep it in
@@ -143,10 +170,7 @@ std::array<double, K> parallel_sums(std::size_t count, Kernel&& kernel) {
     for (std::size_t i = 0; i < count; ++i) kernel(i, acc);
     partial[static_cast<std::size_t>(omp_get_thread_num())] = acc;
   }
-  std::array<double, K> total{};
-  for (const auto& a : partial)
-    for (int k = 0; k < K; ++k) total[k] += a[k];
-  return total;
+  return partial.total();
 }
 
 /// parallel_sums over the grid's active nodes: kernel(i, acc) for i in them, with every thread
@@ -159,7 +183,7 @@ std::array<double, K> parallel_sums_active(const Grid& g, Kernel&& kernel) {
   const auto& active = g.active();
   if (whole(active, n)) return parallel_sums<K>(n, kernel);
   const int threads = omp_get_max_threads();
-  std::vector<std::array<double, K>> partial(static_cast<std::size_t>(threads), std::array<double, K>{});
+  ThreadPartials<K> partial(threads);
 #pragma omp parallel num_threads(threads)
   {
     std::array<double, K> acc{};
@@ -171,10 +195,7 @@ std::array<double, K> parallel_sums_active(const Grid& g, Kernel&& kernel) {
       for (std::size_t i = std::max(r.begin, begin); i < std::min(r.end, end); ++i) kernel(i, acc);
     partial[t] = acc;
   }
-  std::array<double, K> total{};
-  for (const auto& a : partial)
-    for (int k = 0; k < K; ++k) total[k] += a[k];
-  return total;
+  return partial.total();
 }
 
 }  // namespace inchm

@@ -236,7 +236,7 @@ std::array<double, 5> update_all(const ParticleStep& s, ParticleStore& ps) {
   const std::size_t n = ps.size(), pairs = n / 2;
   const ParticleLanes lanes = lane_arguments(s, ps, WithPic);
   const int threads = omp_get_max_threads();
-  std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(threads), std::array<double, 5>{});
+  ThreadPartials<5> partial(threads);
 #pragma omp parallel num_threads(threads)
   {
     std::array<double, 5> acc{};
@@ -249,9 +249,7 @@ std::array<double, 5> update_all(const ParticleStep& s, ParticleStore& ps) {
     }
     partial[static_cast<std::size_t>(omp_get_thread_num())] = acc;
   }
-  std::array<double, 5> sums{};
-  for (const auto& a : partial)
-    for (int k = 0; k < 5; ++k) sums[k] += a[k];
+  std::array<double, 5> sums = partial.total();
   if (n % 2 == 1) update_lanes<1, WithPic>(s, ps, std::array<std::size_t, 1>{n - 1}, sums);
   return sums;
 }
@@ -296,13 +294,16 @@ void remove_outflow(Simulation& sim) {
   double& out_px = sim.ledger["outflow_momentum_x"];
   double& out_py = sim.ledger["outflow_momentum_y"];
   double& out_energy = sim.ledger["outflow_energy"];
+  auto outside = [&](std::size_t p) {
+    return (open[0] && ps.x[p] < g.x_min()) || (open[1] && ps.x[p] > g.x_max()) || (open[2] && ps.y[p] < g.y_min()) ||
+           (open[3] && ps.y[p] > g.y_max());
+  };
+  std::size_t first_out = 0;
+  while (first_out < n && !outside(first_out)) ++first_out;
+  if (first_out == n) return;  // the usual step: nothing leaves, nothing allocated
   std::vector<std::uint8_t> keep(n, 1);
-  bool any = false;
-  for (std::size_t p = 0; p < n; ++p) {
-    const bool out = (open[0] && ps.x[p] < g.x_min()) || (open[1] && ps.x[p] > g.x_max()) ||
-                     (open[2] && ps.y[p] < g.y_min()) || (open[3] && ps.y[p] > g.y_max());
-    if (!out) continue;
-    any = true;
+  for (std::size_t p = first_out; p < n; ++p) {
+    if (!outside(p)) continue;
     keep[p] = 0;
     const double m = ps.mass[p];
     out_mass += m;
@@ -310,7 +311,6 @@ void remove_outflow(Simulation& sim) {
     out_py += m * ps.w[p];
     out_energy += m * (0.5 * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]) + ps.energy[p]);
   }
-  if (!any) return;
   ps.compact(keep);
   sim.index_materials();
 }

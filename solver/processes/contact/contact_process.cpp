@@ -2,6 +2,8 @@
 // ledger terms, and the dataset that says which body each particle moves with.
 #include "processes/contact/contact_process.hpp"
 
+#include <array>
+
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
@@ -94,10 +96,13 @@ void find_active_nodes(Simulation& sim) {
   const auto& sc = sim.shape;
   const std::size_t n = sim.particles.size(), layer = g.layer_size();
   const auto fields = static_cast<std::size_t>(g.fields());
-  std::vector<std::size_t> lo(fields, g.node_count()), hi(fields, 0);
+  // Fixed-size scratch (fields <= Grid::kMaxFields): no allocation inside the step.
+  std::array<std::size_t, Grid::kMaxFields> lo, hi;
+  lo.fill(g.node_count()), hi.fill(0);
 #pragma omp parallel
   {
-    std::vector<std::size_t> my_lo(fields, g.node_count()), my_hi(fields, 0);
+    std::array<std::size_t, Grid::kMaxFields> my_lo, my_hi;
+    my_lo.fill(g.node_count()), my_hi.fill(0);
 #pragma omp for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
       const ShapeWeights c = weights_of(sc, p);
@@ -113,10 +118,11 @@ void find_active_nodes(Simulation& sim) {
       hi[f] = std::max(hi[f], my_hi[f]);
     }
   }
-  std::vector<NodeRange> active;
+  std::array<NodeRange, Grid::kMaxFields> active;
+  std::size_t ranges = 0;
   for (std::size_t f = 0; f < fields; ++f)
-    if (lo[f] < hi[f]) active.push_back({lo[f], hi[f]});
-  g.set_active(std::move(active));
+    if (lo[f] < hi[f]) active[ranges++] = {lo[f], hi[f]};
+  g.set_active(std::span<const NodeRange>(active.data(), ranges));
 }
 
 }  // namespace

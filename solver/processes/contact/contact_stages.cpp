@@ -72,12 +72,11 @@ inline Held held_at(const Grid& g, std::size_t i) {
 /// coordinates [lo[f], hi[f]) (empty for a field without particles). Outside it every node
 /// array of field f is zero (grid/grid.hpp), so a node loop may skip the field there.
 struct LayerSpans {
-  std::vector<std::size_t> lo, hi;
-  explicit LayerSpans(const Grid& g)
-      : lo(static_cast<std::size_t>(g.fields()), 0), hi(static_cast<std::size_t>(g.fields()), 0) {
-    const std::size_t layer = g.layer_size();
+  std::array<std::size_t, Grid::kMaxFields> lo{}, hi{};  // fixed size: no allocation inside the step
+  explicit LayerSpans(const Grid& g) {
+    const std::size_t layer = g.layer_size(), fields = static_cast<std::size_t>(g.fields());
     for (const auto& r : g.active())
-      for (std::size_t f = r.begin / layer; f < lo.size() && f * layer < r.end; ++f) {
+      for (std::size_t f = r.begin / layer; f < fields && f * layer < r.end; ++f) {
         lo[f] = r.begin > f * layer ? r.begin - f * layer : 0;
         hi[f] = std::min(r.end - f * layer, layer);
       }

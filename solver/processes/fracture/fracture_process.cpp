@@ -101,6 +101,8 @@ class FractureProcess final : public Process {
     auto& ps = sim.particles;
     const bool solid = ps.has_strength;
     double failures = 0.0;
+    // Capacity for every particle once, so the lists never grow inside a step.
+    intact_.reserve(ps.size()), failed_.reserve(ps.size());
     for (const auto& m : sim.materials) {
       if (!m.fracture) continue;
       intact_.clear();
@@ -130,7 +132,9 @@ class FractureProcess final : public Process {
     const bool solid = ps.has_strength;
     double released = 0.0;
     solid_density_.resize(ps.size());
+    pressure_scratch_.resize(ps.size());  // here, not at the first opening: no allocation inside a later step
     is_open_.assign(ps.size(), 0);
+    open_.reserve(ps.size());
     for (const auto& m : sim.materials) {
       if (!m.fracture) continue;
       open_.clear();
@@ -147,7 +151,6 @@ class FractureProcess final : public Process {
         open_.push_back(p);
       }
       if (!open_.empty()) {
-        pressure_scratch_.resize(ps.size());
         m.eos->evaluate(
             {&open_, solid_density_.data(), ps.energy.data(), pressure_scratch_.data(), ps.sound_speed.data()});
       }

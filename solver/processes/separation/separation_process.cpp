@@ -21,9 +21,19 @@ using W = Placement::Where;
 /// within h + l of it (the GIMP stencil), widened by margin h. Two passes over a node mark:
 /// the first fragment at each node, then (node, fragment) entries only where a second one
 /// arrives, so the sort sees the interfaces, not the bulk.
-std::vector<std::pair<std::int32_t, std::int32_t>> neighbouring_fragments(const ParticleStore& ps, const Grid& g,
-                                                                          const std::vector<std::int32_t>& label,
-                                                                          double margin) {
+/// neighbouring_fragments' working arrays, kept between searches (no allocation inside a step
+/// once they have grown); `pairs` is its result.
+struct NeighbourScratch {
+  std::vector<std::int32_t> first;
+  std::vector<std::uint8_t> shared;
+  std::vector<std::pair<long, std::int32_t>> at_node;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+};
+
+const std::vector<std::pair<std::int32_t, std::int32_t>>& neighbouring_fragments(const ParticleStore& ps, const Grid& g,
+                                                                                 const std::vector<std::int32_t>& label,
+                                                                                 double margin,
+                                                                                 NeighbourScratch& work) {
   const long nx = g.cells_x() + 1 + 2 * Grid::kGhost, ny = g.cells_y() + 1 + 2 * Grid::kGhost;
   const double h = g.h();
   auto for_nodes = [&](std::size_t p, auto&& visit) {
@@ -35,8 +45,10 @@ std::vector<std::pair<std::int32_t, std::int32_t>> neighbouring_fragments(const 
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) visit(j * nx + i);
   };
-  std::vector<std::int32_t> first(static_cast<std::size_t>(nx * ny), -1);
-  std::vector<std::uint8_t> shared(first.size(), 0);
+  std::vector<std::int32_t>& first = work.first;
+  first.assign(static_cast<std::size_t>(nx * ny), -1);
+  std::vector<std::uint8_t>& shared = work.shared;
+  shared.assign(first.size(), 0);
   for (std::size_t p = 0; p < ps.size(); ++p) {
     const std::int32_t f = label[p];
     if (f < 0) continue;
@@ -48,7 +60,9 @@ std::vector<std::pair<std::int32_t, std::int32_t>> neighbouring_fragments(const 
   // (node, fragment) at the shared nodes; `first` now remembers the last fragment entered at
   // each node, so a fragment's particles enter a node once per run of them, not once each
   // (the sort below was 5.6 % of an EFP step at 0.1 cm).
-  std::vector<std::pair<long, std::int32_t>> at_node;
+  auto& at_node = work.at_node;
+  at_node.clear();
+  at_node.reserve(ps.size() / 8 + 64);  // room from the start, as the fragment search's lists
   std::fill(first.begin(), first.end(), -1);
   for (std::size_t p = 0; p < ps.size(); ++p) {
     const std::int32_t f = label[p];
@@ -62,7 +76,9 @@ std::vector<std::pair<std::int32_t, std::int32_t>> neighbouring_fragments(const 
   }
   std::sort(at_node.begin(), at_node.end());
   at_node.erase(std::unique(at_node.begin(), at_node.end()), at_node.end());
-  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  auto& pairs = work.pairs;
+  pairs.clear();
+  pairs.reserve(ps.size() / 8 + 64);
   for (std::size_t a = 0; a < at_node.size();) {
     std::size_t b = a;
     while (b < at_node.size() && at_node[b].first == at_node[a].first) ++b;
@@ -152,17 +168,27 @@ class SeparationProcess final : public Process {
     group_.resize(ps.size());
     for (std::size_t p = 0; p < ps.size(); ++p) group_[p] = static_cast<std::int32_t>(body_[p]);
     const auto it = ps.process_fields.find("damage");
-    const auto failed = it == ps.process_fields.end() ? std::vector<std::uint8_t>{} : failed_from_damage(it->second);
-    const Fragments found = find_fragments(fragment_input(ps, group_, failed), options_);
+    if (it == ps.process_fields.end()) failed_.clear();
+    else failed_from_damage(it->second, failed_);
+    find_fragments(fragment_input(ps, group_, failed_), options_, search_, found_);
+    const Fragments& found = found_;
     // Colouring units: every piece with intact particles is one; a body's dust (failed
     // particles out of reach of any intact one) is one more, its debris: debris carries no
     // tension, so sharing a field among it only averages the velocities of debris particles
     // that overlap, like a granular flow; giving every dust cluster a field of its own needed
     // more than 8 colours at the nodes of the EFP channel (measured: ~9 pieces per search left
     // to share on the 0.1 cm grid).
-    std::vector<std::int32_t> unit_of(found.fragments.size());
-    std::vector<double> unit_mass;
-    std::vector<std::int32_t> debris_of_body;
+    // Per-unit arrays: room for n / 64 pieces from the start (no doubling from nothing).
+    const std::size_t room = ps.size() / 64 + 64;
+    for (auto* v : {&unit_of_, &debris_of_body_, &degree_, &colour_, &fill_}) v->reserve(room);
+    unit_mass_.reserve(room);
+    adjacent_.reserve(ps.size() / 4 + 64);
+    auto& unit_of = unit_of_;
+    unit_of.resize(found.fragments.size());
+    auto& unit_mass = unit_mass_;
+    unit_mass.clear();
+    auto& debris_of_body = debris_of_body_;
+    debris_of_body.clear();
     for (std::size_t f = 0; f < found.fragments.size(); ++f) {
       const auto& frag = found.fragments[f];
       if (frag.dust) {
@@ -178,17 +204,22 @@ class SeparationProcess final : public Process {
       unit_mass[unit_of[f]] += frag.mass;
     }
     const auto k = static_cast<std::int32_t>(unit_mass.size());
-    std::vector<std::int32_t> unit_label(found.label.size());
+    auto& unit_label = unit_label_;
+    unit_label.resize(found.label.size());
     for (std::size_t p = 0; p < unit_label.size(); ++p)
       unit_label[p] = found.label[p] < 0 ? -1 : unit_of[found.label[p]];
     // Pieces that share a node now, or would once they have moved a cell (the particles move
     // less than a cell a step, and a piece keeps its field until the next search).
-    const auto pairs = neighbouring_fragments(ps, sim.grid, unit_label, 1.0);
+    const auto& pairs = neighbouring_fragments(ps, sim.grid, unit_label, 1.0, neighbours_);
     // Adjacency lists (CSR) and a greedy colouring in label order.
-    std::vector<std::int32_t> degree(k + 1, 0);
+    auto& degree = degree_;
+    degree.assign(static_cast<std::size_t>(k) + 1, 0);
     for (const auto& [a, b] : pairs) ++degree[a + 1], ++degree[b + 1];
     for (std::int32_t f = 0; f < k; ++f) degree[f + 1] += degree[f];
-    std::vector<std::int32_t> adjacent(degree[k]), fill(degree.begin(), degree.end() - 1);
+    auto& adjacent = adjacent_;
+    adjacent.resize(static_cast<std::size_t>(degree[k]));
+    auto& fill = fill_;
+    fill.assign(degree.begin(), degree.end() - 1);
     for (const auto& [a, b] : pairs) adjacent[fill[a]++] = b, adjacent[fill[b]++] = a;
     colour_.assign(k, -1);
     double shared = 0.0;
@@ -222,6 +253,14 @@ class SeparationProcess final : public Process {
   mutable long since_ = 0;
   mutable double failures_at_search_ = 0.0;
   mutable std::vector<std::int32_t> group_, colour_;
+  // The search's working arrays, kept so that a search inside the step allocates nothing once
+  // they have grown (tests/sim/test_no_allocation.cpp).
+  mutable std::vector<std::uint8_t> failed_;
+  mutable FragmentWorkspace search_;
+  mutable Fragments found_;
+  mutable NeighbourScratch neighbours_;
+  mutable std::vector<std::int32_t> unit_of_, debris_of_body_, unit_label_, degree_, adjacent_, fill_;
+  mutable std::vector<double> unit_mass_;
 };
 
 }  // namespace
