@@ -172,8 +172,27 @@ def compare_attrs(label, a, b):
              for side, names in (("base", names_a - names_b), ("new", names_b - names_a))
              for n in sorted(names)]
     for name in sorted(names_a & names_b):
+        if name == "scene" and scene_lines_only_added(a.attrs[name], b.attrs[name]):
+            diffs.append(f"{ADDED}{label}@{name}: the new scene text only adds lines (a new key's default)")
+            continue
         diffs += compare_arrays(f"{label}@{name}", a.attrs[name], b.attrs[name])
     return diffs
+
+
+def scene_lines_only_added(a, b):
+    """Whether the effective scene text b is a (different) with lines added and none changed or
+    removed: a key the new binary has and the old did not, written with its default."""
+    def text(v):
+        if isinstance(v, np.ndarray):
+            v = v.reshape(-1)[0] if v.size == 1 else None
+        if isinstance(v, (bytes, np.bytes_)):
+            return bytes(v).decode(errors="replace")
+        return v if isinstance(v, str) else None
+    ta, tb = text(a), text(b)
+    if ta is None or tb is None or ta == tb:
+        return False
+    lines_a, rest = ta.splitlines(), iter(tb.splitlines())
+    return all(any(line == other for other in rest) for line in lines_a)
 
 
 def h5_objects(h5file):
@@ -329,7 +348,8 @@ def parse_args(argv):
                         help="a differing step_plan is a difference, not a note")
     parser.add_argument("--allow-added", action="store_true",
                         help="what only the new run writes (files, datasets, attributes, summary keys, "
-                             "history columns) is a note, not a difference: for a deliberate extension of the output")
+                             "history columns, lines of the snapshots' scene text: a new key's default) is a note, "
+                             "not a difference: for a deliberate extension of the output")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="--set KEY=VALUE for both binaries (a variant of every scene)")
     parser.add_argument("--extra-set", action="append", default=[], metavar="KEY=VALUE",

@@ -11,17 +11,18 @@ void compact_one(std::vector<T>& v, const std::vector<std::uint8_t>& keep) {
   v.resize(out);
 }
 
+template <class T>
+void permute_one(std::vector<T>& v, std::span<const std::uint32_t> order, std::vector<T>& scratch) {
+  scratch.resize(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
+  v.swap(scratch);
+}
+
 }  // namespace
 
 std::vector<std::vector<double>*> ParticleStore::real_fields() {
-  std::vector<std::vector<double>*> fields{&x,       &y,           &u,        &w,           &mass,        &volume,
-                                           &density, &energy,      &pressure, &sound_speed, &half_x,      &half_y,
-                                           &div_n,   &stress_half, &visc_q,   &rho_work,    &energy_work, &sound_work};
-  if (has_labels) fields.insert(fields.end(), {&label_x, &label_y});
-  if (has_strength)
-    fields.insert(fields.end(), {&dev_xx, &dev_yy, &dev_xy, &plastic_strain, &plastic_strain_rate, &dev_half_xx,
-                                 &dev_half_yy, &dev_half_xy, &yield_stress, &shear_modulus});
-  for (auto& [name, f] : process_fields) fields.push_back(&f);
+  std::vector<std::vector<double>*> fields;
+  for_each_real_field([&](std::vector<double>& f) { fields.push_back(&f); });
   return fields;
 }
 
@@ -37,6 +38,14 @@ void ParticleStore::compact(const std::vector<std::uint8_t>& keep) {
   compact_one(material, keep);
   compact_one(id, keep);
   if (has_fields) compact_one(field, keep);
+}
+
+void ParticleStore::permute(std::span<const std::uint32_t> order, std::vector<double>& real_scratch,
+                            std::vector<std::int32_t>& int_scratch) {
+  for_each_real_field([&](std::vector<double>& f) { permute_one(f, order, real_scratch); });
+  permute_one(material, order, int_scratch);
+  permute_one(id, order, int_scratch);
+  if (has_fields) permute_one(field, order, int_scratch);
 }
 
 }  // namespace inchm

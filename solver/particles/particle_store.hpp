@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,11 +62,29 @@ struct ParticleStore {
   std::map<std::string, std::vector<double>> process_fields;
 
   std::size_t size() const { return x.size(); }
-  /// Every per-particle real array, so resize and compact cannot miss a field.
+  /// Every per-particle real array, so resize, compact and permute cannot miss a field.
   std::vector<std::vector<double>*> real_fields();
+  /// fn(std::vector<double>&) for each of them (the list real_fields() returns; no allocation).
+  template <class Fn>
+  void for_each_real_field(Fn&& fn) {
+    for (auto* f : {&x, &y, &u, &w, &mass, &volume, &density, &energy, &pressure, &sound_speed, &half_x, &half_y,
+                    &div_n, &stress_half, &visc_q, &rho_work, &energy_work, &sound_work})
+      fn(*f);
+    if (has_labels) fn(label_x), fn(label_y);
+    if (has_strength)
+      for (auto* f : {&dev_xx, &dev_yy, &dev_xy, &plastic_strain, &plastic_strain_rate, &dev_half_xx, &dev_half_yy,
+                      &dev_half_xy, &yield_stress, &shear_modulus})
+        fn(*f);
+    for (auto& [name, f] : process_fields) fn(f);
+  }
   void resize(std::size_t n);
   /// Keep particles with keep[p] != 0, in order (deterministic compaction).
   void compact(const std::vector<std::uint8_t>& keep);
+  /// Reorder the particles: particle k becomes the old particle order[k] (a permutation of
+  /// 0..size()-1; ids, materials and every field travel with their particle). The scratch
+  /// arrays are the caller's, kept between calls (no allocation once they have the size).
+  void permute(std::span<const std::uint32_t> order, std::vector<double>& real_scratch,
+               std::vector<std::int32_t>& int_scratch);
 };
 
 }  // namespace inchm

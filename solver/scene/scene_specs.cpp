@@ -70,7 +70,12 @@ const BlockSpec& numerics() {
               "update's midpoint; reprojected = v^n + P I dv/2, the midpoint of successive steps' projected "
               "velocities (no O(dt h^2) time error, no FLIP transfer mismatch; one more gather and scatter)"),
        quantity("max_domain_stretch", "1.0", units::dimensionless(),
-                "cap on a particle's domain half-width, in cells (GIMP)", "[0.25, 1]")}};
+                "cap on a particle's domain half-width, in cells (GIMP)", "[0.25, 1]"),
+       integer("sort_interval", "0",
+               "steps between reorderings of the particles by cell (row-major), so that neighbours in memory share "
+               "nodes: for layouts that come in any order (--initial-state) or mix; 0: never. The order changes the "
+               "sums' last bits, not the physics",
+               ">= 0")}};
   return s;
 }
 

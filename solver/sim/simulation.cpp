@@ -22,6 +22,7 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   settings.time_centred_pressure = scene.numerics.flag("time_centred_pressure");
   settings.reprojected_half_step = scene.numerics.text("half_step_velocity") == "reprojected";
   settings.max_half_width = scene.numerics.real("max_domain_stretch") * scene.cell;
+  settings.sort_interval = scene.numerics.integer("sort_interval");
   settings.c_linear = scene.viscosity.real("linear");
   settings.c_quadratic = scene.viscosity.real("quadratic");
   settings.cfl = scene.run.real("cfl");

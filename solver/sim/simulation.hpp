@@ -51,6 +51,7 @@ struct SchemeSettings {
   /// Node weights that do not cancel at domain edges, and weights behind fixed sides folded
   /// onto the face node (solids: their free and walled surfaces carry stress).
   bool exact_edges = false;
+  long sort_interval = 0;  ///< steps between reorderings of the particles by cell (0: never)
 };
 
 class Simulation {
@@ -89,6 +90,13 @@ class Simulation {
   void index_materials();
   /// Per-thread scratch for deterministic node scatters.
   std::vector<double> scatter_buffer;
+  /// Scratch of sort_particles (stages/sort_particles.cpp), kept between sorts.
+  struct SortScratch {
+    std::vector<std::size_t> key;             ///< per particle: its cell (all layers)
+    std::vector<std::uint32_t> start, order;  ///< per cell: first slot; the permutation
+    std::vector<double> reals;
+    std::vector<std::int32_t> ints;
+  } sort_scratch;
 
  private:
   const scene::Scene* scene_;

@@ -88,6 +88,11 @@ StepPlan core_stages(const Simulation& sim) {
                     {{"particles.position", "particles.mass", "particles.velocity", "particles.energy"},
                      {},
                      {"shape"}}});  // compaction: the weights no longer match the particles
+  if (sim.settings.sort_interval > 0)
+    plan.push_back({"sort_particles",
+                    "every numerics.sort_interval steps: the particles reordered by cell (ids kept)",
+                    &sort_particles,
+                    {{"particles.position"}, {}, {"shape"}}});  // the weights no longer match the particles
   Stage limit{"choose_time_step",
               "CFL limit for the next step",
               &choose_time_step,

@@ -34,7 +34,10 @@ void advance_nodes(Simulation& sim);           ///< v_i^{n+1/2}, v_i^{n+1}, boun
 void update_particles(Simulation& sim);        ///< density, energy, velocity (FLIP/PIC), position, domain
 void equation_of_state(Simulation& sim);       ///< P^{n+1}, c^{n+1}
 void remove_outflow(Simulation& sim);          ///< particles leaving through outflow sides
-void choose_time_step(Simulation& sim);        ///< CFL limit for the next step
+/// Every numerics.sort_interval steps, the particles reordered by cell (a permutation of the
+/// store, ids kept; stages/sort_particles.cpp).
+void sort_particles(Simulation& sim);
+void choose_time_step(Simulation& sim);  ///< CFL limit for the next step
 /// The particle with the largest time-step signal speed, described for an error message
 /// (id, material, place, speeds).
 std::string fastest_particle(const Simulation& sim);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "sim/diagnostics.hpp"
 #include "support/scene_fixture.hpp"
@@ -17,12 +18,20 @@ struct Variant {
 
 class ClosedBox : public ::testing::TestWithParam<Variant> {};
 
+/// Each particle's mass, in id order (independent of the store's order).
+std::vector<double> mass_by_id(const ParticleStore& ps) {
+  std::vector<double> m(ps.size());
+  for (std::size_t p = 0; p < ps.size(); ++p) m[static_cast<std::size_t>(ps.id[p])] = ps.mass[p];
+  return m;
+}
+
 TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   const auto& v = GetParam();
   const auto scene = testing::scene_from_text(testing::colliding_box_scene(v.geometry), v.overrides);
   Simulation sim(scene);
   seed_particles(sim);
   const auto start = conserved_sums(sim.particles, 2).back();
+  const auto start_mass_by_id = mass_by_id(sim.particles);
   const Baseline base = baseline_of(sim);
   // Momentum balance holds only up to the round-off of sums of large, cancelling node forces
   // and wall reactions; their summed magnitude is the scale it is measured against.
@@ -32,7 +41,14 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
 
   // The run must have done something: kinetic energy exchanged with internal energy.
   EXPECT_GT(std::abs(end.kinetic_energy - start.kinetic_energy), 1e-3 * start.total_energy());
-  EXPECT_EQ(end.mass, start.mass);
+  // Every particle keeps its mass exactly; the total's last bit depends on the summation order,
+  // which numerics.sort_interval changes.
+  EXPECT_EQ(mass_by_id(sim.particles), start_mass_by_id);
+  if (scene.numerics.integer("sort_interval") == 0) EXPECT_EQ(end.mass, start.mass);
+  else  // two orders of one sum of positive terms: within the recursive-summation bound 2 (n - 1) u sum
+    EXPECT_NEAR(
+        end.mass, start.mass,
+        2.0 * static_cast<double>(sim.particles.size()) * std::numeric_limits<double>::epsilon() / 2 * start.mass);
   // Pure FLIP never needs the energy floor here; with PIC smoothing returned to internal energy
   // the per-particle share can be negative, and any floor applied is booked in the ledger.
   // Known weakness: in the axisymmetric collision a particle next to the axis, squeezed and
@@ -55,6 +71,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}}, Variant{"planar", {"numerics.flip=0.9"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.smoothing_energy=ledger"}},
                       Variant{"planar", {"numerics.time_centred_pressure=false"}},
+                      Variant{"planar", {"numerics.sort_interval=7"}},
+                      Variant{"axisymmetric", {"numerics.sort_interval=7"}},
                       Variant{"planar", {"numerics.half_step_velocity=reprojected"}},
                       Variant{"axisymmetric", {"numerics.half_step_velocity=reprojected"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.half_step_velocity=reprojected"}}),
