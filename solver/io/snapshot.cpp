@@ -77,6 +77,12 @@ template <class T>
 struct Values {
   const T* data;
   std::size_t size;
+  const std::vector<const T*>* parts = nullptr;  ///< per component (FieldView::parts): value k is parts[k % c][k / c]
+  T at(std::size_t k) const {
+    if (!parts) return data[k];
+    const std::size_t c = parts->size();
+    return (*parts)[k % c][k / c];
+  }
 };
 
 /// The checksum of a snapshot's contents: attributes, then real datasets, then integer ones,
@@ -93,7 +99,7 @@ std::string contents_checksum(const SnapshotAttributes& a, const std::map<std::s
   for (const auto& [name, v] : reals) {
     c.add(std::string_view(name));
     c.add(static_cast<long long>(v.size));
-    for (std::size_t k = 0; k < v.size; ++k) c.add(v.data[k]);
+    for (std::size_t k = 0; k < v.size; ++k) c.add(v.at(k));
   }
   for (const auto& [name, v] : ints) {
     c.add(std::string_view(name));
@@ -123,7 +129,12 @@ class SnapshotWriter {
     for (const auto& f : fields) {
       check_name(f.name, "field");
       if (f.components < 1) fail("field '" + f.name + "' has no components");
-      if (f.count > 0 && f.data == nullptr) fail("field '" + f.name + "' has no data");
+      if (!f.parts.empty() && f.parts.size() != static_cast<std::size_t>(f.components))
+        fail("field '" + f.name + "' has " + std::to_string(f.parts.size()) + " component arrays for " +
+             std::to_string(f.components) + " components");
+      for (const double* part : f.parts)
+        if (f.count > 0 && part == nullptr) fail("field '" + f.name + "' has no data");
+      if (f.count > 0 && f.parts.empty() && f.data == nullptr) fail("field '" + f.name + "' has no data");
     }
     for (const auto& f : int_fields) {
       check_name(f.name, "field");
@@ -162,14 +173,19 @@ class SnapshotWriter {
     write_scalar(file.get(), "format_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &version);
     std::map<std::string, Values<double>> reals;
     std::map<std::string, Values<std::int32_t>> ints;
-    for (const auto& f : fields) reals[f.name] = {f.data, f.count * static_cast<std::size_t>(f.components)};
+    for (const auto& f : fields)
+      reals[f.name] = {f.data, f.count * static_cast<std::size_t>(f.components), f.parts.empty() ? nullptr : &f.parts};
     for (const auto& f : int_fields) ints[f.name] = {f.data, f.count};
     write_string(file.get(), "checksum", contents_checksum(attributes, reals, ints));
 
     for (const auto& f : fields) {
       const auto components = static_cast<hsize_t>(f.components);
+      if (f.parts.size() > 1) {
+        write_component_dataset(file.get(), f);
+        continue;
+      }
       write_dataset(file.get(), f.name, f.count, f.components == 1 ? 0 : components, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                    f.data, f.unit);
+                    f.parts.empty() ? f.data : f.parts[0], f.unit);
     }
     for (const auto& f : int_fields) {
       write_dataset(file.get(), f.name, f.count, 0, H5T_STD_I32LE, H5T_NATIVE_INT32, f.data, "1");
@@ -212,6 +228,27 @@ class SnapshotWriter {
       fail("cannot write dataset '" + name + "'");
     }
     write_string(set.get(), "unit", unit);
+  }
+
+  /// An N x C dataset from C arrays of N values (FieldView::parts): each written into its column
+  /// of the file's dataset (a strided selection), so no interleaved copy is made.
+  void write_component_dataset(hid_t file, const FieldView& f) const {
+    const hsize_t n = f.count, c = f.parts.size();
+    const hsize_t dims[2] = {n, c};
+    Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    Handle set(H5Dcreate2(file, f.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose);
+    if (!set.valid()) fail("cannot create dataset '" + f.name + "'");
+    if (n > 0) {
+      Handle memory(H5Screate_simple(1, &n, nullptr), H5Sclose);
+      for (hsize_t k = 0; k < c; ++k) {
+        const hsize_t start[2] = {0, k}, count[2] = {n, 1};
+        if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+            H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, f.parts[k]) < 0)
+          fail("cannot write dataset '" + f.name + "'");
+      }
+    }
+    write_string(set.get(), "unit", f.unit);
   }
 
   fs::path final_;

@@ -18,10 +18,13 @@ namespace inchm::io {
 /// A real field to write, borrowed from the caller: row-major @c count × @c components.
 struct FieldView {
   std::string name;
-  const double* data;
+  const double* data;  ///< count x components values, row-major (unused when `parts` is given)
   std::size_t count;
   int components;
   std::string unit;
+  /// Or: one array of `count` values per component, each written into its column of the
+  /// dataset (no interleaved copy: the writer adds nothing to the run's peak memory).
+  std::vector<const double*> parts = {};
 };
 
 /// An integer field to write (material ids, flags), borrowed from the caller.

@@ -51,10 +51,10 @@ struct ParticleStore {
   std::vector<double> yield_stress, shear_modulus;            ///< Y, G at n from the strength model [100 GPa]
 
   // Per-step work arrays (not written to snapshots).
-  std::vector<double> div_n;                              ///< div v at time n from node velocities [1/us]
-  std::vector<double> stress_half;                        ///< P + q at n+1/2 used in force and work [100 GPa]
-  std::vector<double> visc_q;                             ///< artificial viscous pressure q at n+1/2 [100 GPa]
-  std::vector<double> rho_work, energy_work, sound_work;  ///< predictor scratch
+  std::vector<double> div_n;                  ///< div v at time n from node velocities [1/us]
+  std::vector<double> stress_half;            ///< P + q at n+1/2 used in force and work [100 GPa]
+  std::vector<double> visc_q;                 ///< artificial viscous pressure q at n+1/2 [100 GPa]
+  std::vector<double> rho_work, energy_work;  ///< predictor scratch
 
   /// Fields a process adds by name (processes/process.hpp), kept in step with the particles by
   /// resize and compact. std::map: a reference to one stays valid while others are added.
@@ -68,7 +68,7 @@ struct ParticleStore {
   template <class Fn>
   void for_each_real_field(Fn&& fn) {
     for (auto* f : {&x, &y, &u, &w, &mass, &volume, &density, &energy, &pressure, &sound_speed, &half_x, &half_y,
-                    &div_n, &stress_half, &visc_q, &rho_work, &energy_work, &sound_work})
+                    &div_n, &stress_half, &visc_q, &rho_work, &energy_work})
       fn(*f);
     if (has_labels) fn(label_x), fn(label_y);
     if (has_strength)

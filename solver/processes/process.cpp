@@ -9,10 +9,9 @@ namespace inchm {
 void SnapshotFields::add_interleaved(const std::string& name, const std::vector<const std::vector<double>*>& arrays,
                                      const std::string& unit) {
   const std::size_t n = arrays.front()->size(), c = arrays.size();
-  auto& out = keep.emplace_back(n * c);
-  for (std::size_t p = 0; p < n; ++p)
-    for (std::size_t k = 0; k < c; ++k) out[c * p + k] = (*arrays[k])[p];
-  reals.push_back({name, out.data(), n, static_cast<int>(c), unit});
+  std::vector<const double*> parts;
+  for (const auto* a : arrays) parts.push_back(a->data());
+  reals.push_back({name, nullptr, n, static_cast<int>(c), unit, std::move(parts)});  // interleaved by the writer
 }
 
 bool DumpReader::has(const std::string& name) const {

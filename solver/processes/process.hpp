@@ -32,8 +32,9 @@ struct Scene;
 struct SnapshotFields {
   std::vector<io::FieldView> reals;
   std::vector<io::IntFieldView> ints;
-  std::deque<std::vector<double>> keep;  ///< storage for interleaved copies (N x components)
-  /// Interleave `components` particle arrays into one N x components dataset.
+  std::deque<std::vector<double>> keep;  ///< storage for derived fields a process computes for the snapshot
+  /// `components` particle arrays as one N x components dataset (interleaved as it is written,
+  /// io::FieldView::parts: no copy held here).
   void add_interleaved(const std::string& name, const std::vector<const std::vector<double>*>& arrays,
                        const std::string& unit);
 };

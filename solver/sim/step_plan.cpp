@@ -42,8 +42,8 @@ StepPlan core_stages(const Simulation& sim) {
                     "P + q at n+1/2: the EOS per material at rho*, E*",
                     &pressure_at_half_step,
                     {{"particles.rho_work", "particles.energy_work", "particles.visc_q"},
-                     {"particles.stress_half", "particles.sound_work"},
-                     {}}});
+                     {"particles.stress_half"},
+                     {"particles.sound_speed"}}});  // c* (unused) until equation_of_state
   } else {
     plan.push_back({"pressure_at_n", "P + q at time n (first order in time)", &pressure_at_n, at_n});
   }

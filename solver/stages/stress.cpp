@@ -60,9 +60,12 @@ void predict_density_energy(Simulation& sim) {
 void pressure_at_half_step(Simulation& sim) {
   auto& ps = sim.particles;
   const std::size_t n = ps.size();
+  // The EOS's sound speed at n+1/2 is not used: it goes to sound_speed, which no stage reads
+  // before equation_of_state writes c^{n+1} there (the step plan's contract says so and the
+  // plan check enforces it), instead of an array of its own (8 bytes a particle).
   for (const auto& m : sim.materials)
     m.eos->evaluate(
-        {&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_work.data()});
+        {&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_speed.data()});
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) ps.stress_half[p] += ps.visc_q[p];
 }

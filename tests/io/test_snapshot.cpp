@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -478,4 +479,37 @@ TEST_F(XdmfIndex, VertexFileHoldsTheParticleIndices) {
   write_vertex_file(file, 4);
   EXPECT_EQ(listing(), std::vector<std::string>{"polyvertex_4.h5"});
   EXPECT_EQ(read_snapshot(file).int_fields.at("polyvertex"), (std::vector<std::int32_t>{0, 1, 2, 3}));
+}
+
+// A field given as one array per component (FieldView::parts) is written as the interleaved
+// copy would be: the same dataset and the same checksum.
+TEST_F(SnapshotIo, ComponentArraysWriteTheInterleavedDataset) {
+  const std::vector<double> x{1.0, -2.5, 3e-300}, y{4.0, 0.0, -0.0}, xy{1.0, 4.0, -2.5, 0.0, 3e-300, -0.0};
+  SnapshotAttributes attributes;
+  attributes.time = 0.5;
+  const fs::path copied = dir_ / "copied.h5", parts = dir_ / "parts.h5";
+  write_snapshot(copied, attributes, {{"position", xy.data(), 3, 2, "cm"}}, {});
+  write_snapshot(parts, attributes, {{"position", nullptr, 3, 2, "cm", {x.data(), y.data()}}}, {});
+  const Snapshot a = read_snapshot(copied), b = read_snapshot(parts);
+  ASSERT_EQ(a.real_fields.at("position"), xy);
+  ASSERT_EQ(b.real_fields.at("position").size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {  // bit for bit, signed zero included
+    EXPECT_EQ(b.real_fields.at("position")[k], xy[k]);
+    EXPECT_EQ(std::signbit(b.real_fields.at("position")[k]), std::signbit(xy[k]));
+  }
+  EXPECT_EQ(b.components.at("position"), 2);
+  auto checksum = [](const fs::path& f) {
+    const hid_t file = H5Fopen(f.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t attr = H5Aopen(file, "checksum", H5P_DEFAULT);
+    const hid_t type = H5Aget_type(attr);
+    std::string text(H5Tget_size(type), '\0');
+    H5Aread(attr, type, text.data());
+    H5Tclose(type), H5Aclose(attr), H5Fclose(file);
+    return text;
+  };
+  EXPECT_EQ(checksum(parts), checksum(copied));
+  EXPECT_FALSE(checksum(parts).empty());
+  // A component array missing is refused.
+  EXPECT_THROW(write_snapshot(dir_ / "bad.h5", attributes, {{"position", nullptr, 3, 2, "cm", {x.data()}}}, {}),
+               std::runtime_error);
 }

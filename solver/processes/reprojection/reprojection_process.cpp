@@ -28,7 +28,7 @@ class ReprojectionProcess final : public Process {
               "v^{n+1/2} = v^n + P I dv / 2 at free node components (the midpoint of successive projected "
               "velocities); ledger terms of non-free nodes rebooked",
               [this](Simulation& s) { reproject_half_step(s, px_, py_); },
-              {reads, writes, {"particles.rho_work", "particles.sound_work"}}},
+              {reads, writes, {"particles.rho_work", "particles.energy_work"}}},
              {Placement::Where::After, {"resolve_contact", "advance_nodes"}}}};
   }
 

@@ -34,8 +34,8 @@ void reproject_half_step(Simulation& sim, std::vector<double>& px, std::vector<d
   const std::size_t nodes = g.node_count();
   const double dt = sim.dt;
   // I dv at the particles (the FLIP increment update_particles will give them).
-  auto& ix = ps.rho_work;  // predictor scratch, free after predict_half_step (as in shock_smoothing)
-  auto& iy = ps.sound_work;
+  auto& ix = ps.rho_work;  // predictor scratch, free after pressure_at_half_step (as in shock_smoothing)
+  auto& iy = ps.energy_work;
   ix.resize(n);
   iy.resize(n);
 #pragma omp parallel for schedule(static)
