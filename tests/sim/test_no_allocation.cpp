@@ -14,11 +14,26 @@
 
 #include "support/scene_fixture.hpp"
 
+// Under AddressSanitizer the replacement cannot be used: the sanitizer's own operator new
+// serves allocations made inside the runtime libraries, which the replaced delete would then free
+// (alloc-dealloc mismatch). The sanitizer build skips these tests; the ordinary build runs them.
+#if defined(__SANITIZE_ADDRESS__)
+#define INCHM_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define INCHM_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef INCHM_COUNT_ALLOCATIONS
+#define INCHM_COUNT_ALLOCATIONS 1
+#endif
+
 namespace {
 
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 
+#if INCHM_COUNT_ALLOCATIONS
 void* counted(std::size_t size, std::size_t align) {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
   if (size == 0) size = 1;
@@ -27,9 +42,11 @@ void* counted(std::size_t size, std::size_t align) {
   if (!p) throw std::bad_alloc();
   return p;
 }
+#endif
 
 }  // namespace
 
+#if INCHM_COUNT_ALLOCATIONS
 void* operator new(std::size_t size) { return counted(size, 0); }
 void* operator new[](std::size_t size) { return counted(size, 0); }
 void* operator new(std::size_t size, std::align_val_t a) { return counted(size, static_cast<std::size_t>(a)); }
@@ -42,6 +59,7 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif
 
 namespace inchm {
 namespace {
@@ -79,6 +97,7 @@ long allocations_in_steps(Simulation& sim, int warm, int steps) {
 }
 
 TEST_P(NoAllocation, StagesAllocateNothingOnceWarm) {
+  if (!INCHM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under a sanitizer";
   const auto& c = GetParam();
   const int before = omp_get_max_threads();
   omp_set_num_threads(c.threads);
@@ -91,6 +110,7 @@ TEST_P(NoAllocation, StagesAllocateNothingOnceWarm) {
 
 // The counter itself: an allocation inside the window is seen (the test can fail).
 TEST(NoAllocationCounter, SeesAnAllocation) {
+  if (!INCHM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under a sanitizer";
   allocations = 0;
   counting = true;
   auto* v = new std::vector<double>(100);
