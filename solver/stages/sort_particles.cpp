@@ -2,7 +2,6 @@
 // neighbours in memory share nodes and the gathers and scatters of a block of particles hit
 // the same cache lines.
 #include <algorithm>
-#include <cmath>
 
 #include "sim/simulation.hpp"
 #include "stages/stages.hpp"

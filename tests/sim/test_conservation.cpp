@@ -45,10 +45,9 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   // which numerics.sort_interval changes.
   EXPECT_EQ(mass_by_id(sim.particles), start_mass_by_id);
   if (scene.numerics.integer("sort_interval") == 0) EXPECT_EQ(end.mass, start.mass);
-  else  // two orders of one sum of positive terms: within the recursive-summation bound 2 (n - 1) u sum
-    EXPECT_NEAR(
-        end.mass, start.mass,
-        2.0 * static_cast<double>(sim.particles.size()) * std::numeric_limits<double>::epsilon() / 2 * start.mass);
+  else  // each order's sum is within (n - 1) u sum of the exact one (u = eps / 2): two orders within 2 (n - 1) u sum
+    EXPECT_NEAR(end.mass, start.mass,
+                static_cast<double>(sim.particles.size() - 1) * std::numeric_limits<double>::epsilon() * start.mass);
   // Pure FLIP never needs the energy floor here; with PIC smoothing returned to internal energy
   // the per-particle share can be negative, and any floor applied is booked in the ledger.
   // Known weakness: in the axisymmetric collision a particle next to the axis, squeezed and

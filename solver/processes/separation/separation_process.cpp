@@ -98,8 +98,9 @@ class SeparationProcess final : public Process {
     const auto& block = *scene.contact;
     const int bodies = static_cast<int>(scene.bodies.size());
     fields_ = std::max(bodies, static_cast<int>(block.integer("max_fields")));
-    if (fields_ > 64)
-      block.fail("max_fields", "the scene has " + std::to_string(bodies) + " bodies; at most 64 fields");
+    if (fields_ > Grid::kMaxFields)
+      block.fail("max_fields", "the scene has " + std::to_string(bodies) + " bodies; at most " +
+                                   std::to_string(Grid::kMaxFields) + " fields");
     interval_ = block.integer("fragment_interval");
     options_.linking_factor = block.real("linking_factor");
     // A failed zone several particles wide splits between its two sides (fragments.hpp);
