@@ -9,6 +9,7 @@
 #include "processes/reprojection/reprojection_process.hpp"
 #include "processes/separation/separation_process.hpp"
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
+#include "processes/stability_audit/stability_audit_process.hpp"
 #include "processes/strength/strength_process.hpp"
 
 namespace inchm {
@@ -16,7 +17,7 @@ namespace inchm {
 const ProcessRegistry& process_registry() {
   static const ProcessRegistry registry{
       body_force_process(), contact_process(),    reprojection_process(),    strength_process(),
-      fracture_process(),   separation_process(), shock_smoothing_process(),
+      fracture_process(),   separation_process(), shock_smoothing_process(), stability_audit_process(),
   };
   return registry;
 }

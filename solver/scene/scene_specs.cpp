@@ -23,6 +23,13 @@ const BlockSpec& run() {
                 "bound on a particle's relative volume change per step: dt * |div v| <= this", "(0, 1)"),
        quantity("min_dt_fraction", "1e-6", units::dimensionless(),
                 "the run fails (exit 3) when dt falls below this fraction of the first step's dt"),
+       boolean("instability_check", "true",
+               "stop the run (exit 3) when the fluid's irreversible heat turns negative: kinetic energy made out of "
+               "internal energy by an anti-dissipative scheme (processes/stability_audit)"),
+       quantity("instability_tolerance", "0.1", units::dimensionless(),
+                "how far below zero the fluid's irreversible heat may fall, as a share of its kinetic energy, "
+                "before the run stops",
+                "> 0"),
        quantity("step_budget", "1e9", units::dimensionless(),
                 "the run fails (exit 3) when the steps still needed at the current dt, (end_time - t) / dt, exceed "
                 "this many (a time step collapsed from the first step on, e.g. by an absurd speed)",
@@ -60,6 +67,31 @@ const BlockSpec& numerics() {
                 "blend used where the viscosity carries a large share of the stress (shock switch)", "[0, 1]"),
        quantity("shock_share", "0.1", units::dimensionless(),
                 "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)", "(0, 1]"),
+       quantity("noise_smoothing", "0", units::dimensionless(),
+                "quiet FLIP: largest share by which a fluid particle's velocity relaxes per step to its node means "
+                "where it departs from the grid's velocity by noise_level of its sound speed (momentum kept, heat "
+                "to the particle's own E); 0: off",
+                "[0, 1]"),
+       quantity("noise_level", "0.02", units::dimensionless(),
+                "particle-scale velocity noise, as a share of the sound speed, at which noise_smoothing is fully on",
+                "> 0"),
+       quantity("shock_wake_steps", "10", units::dimensionless(),
+                "steps over which the shock switch decays (e-folding) after a particle has left the front: the "
+                "smoothings reach the wake the front leaves",
+                "> 0"),
+       quantity("state_smoothing", "0", units::dimensionless(),
+                "M7: largest share by which a fluid particle's 1/rho and E relax per step to their node means "
+                "behind a shock front (volume and energy kept; the same weights keep a uniform pressure); 0: off",
+                "[0, 1]"),
+       quantity("front_energy_smoothing", "0", units::dimensionless(),
+                "M7 in the front: largest share by which a fluid particle's E relaxes per step to its node mean "
+                "where the front switch is on (energy kept; an artificial heat flux through the shock that "
+                "spreads the wall heating of Noh's problem); 0: off",
+                "[0, 1]"),
+       quantity("state_spread_limit", "0.1", units::dimensionless(),
+                "M7 is off at a node where the fluid's 1/rho varies by this much (relative standard deviation): "
+                "contacts stay sharp",
+                "> 0"),
        choice("smoothing_energy", "\"internal\"", {"internal", "ledger"},
               "kinetic energy removed by PIC smoothing: returned to the particle's internal energy, or carried in the "
               "ledger"),
@@ -84,7 +116,11 @@ const BlockSpec& viscosity() {
       "viscosity",
       "Artificial viscosity, only in compression: q = linear c h rho |div v| + quadratic h^2 rho (div v)^2.",
       {quantity("linear", "0.2", units::dimensionless(), "linear coefficient c_lin", ">= 0"),
-       quantity("quadratic", "2.0", units::dimensionless(), "quadratic coefficient c_quad", ">= 0")}};
+       quantity("quadratic", "2.0", units::dimensionless(), "quadratic coefficient c_quad", ">= 0"),
+       choice("limiter", "\"none\"", {"none", "uniform_compression"},
+              "none: q wherever the flow compresses; uniform_compression: q scaled by 1 - phi, phi the smallest "
+              "ratio of a neighbouring node's divergence to the node's, so a compression that is the same over "
+              "neighbouring nodes (smooth or convergent flow) takes no q and a shock the full q")}};
   return s;
 }
 

@@ -8,10 +8,13 @@ namespace inchm {
 namespace {
 
 /// Logical arrays that live in another's storage. The grid's half-step velocity arrays are free
-/// until advance_nodes, so pressure_at_n leaves the constrained v^n there for the predictor.
+/// until advance_nodes, so pressure_at_n leaves the constrained v^n there for the predictor; the
+/// predictor's c* lives in the sound-speed array until the EOS writes c^{n+1}.
 const std::map<std::string, std::string>& shared_storage() {
   static const std::map<std::string, std::string> table{
       {"grid.held_velocity_n", "grid.half_velocity"},
+      // The predictor's sound speed c* at n+1/2 sits in the sound-speed array until the EOS.
+      {"particles.sound_speed_half", "particles.sound_speed"},
   };
   return table;
 }

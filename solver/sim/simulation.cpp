@@ -18,6 +18,12 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   settings.flip = scene.numerics.real("flip");
   settings.flip_in_shocks = scene.numerics.real("flip_in_shocks");
   settings.shock_share = scene.numerics.real("shock_share");
+  settings.shock_wake_steps = scene.numerics.real("shock_wake_steps");
+  settings.noise_smoothing = scene.numerics.real("noise_smoothing");
+  settings.noise_level = scene.numerics.real("noise_level");
+  settings.state_smoothing = scene.numerics.real("state_smoothing");
+  settings.state_spread_limit = scene.numerics.real("state_spread_limit");
+  settings.front_energy_smoothing = scene.numerics.real("front_energy_smoothing");
   settings.smoothing_to_internal = scene.numerics.text("smoothing_energy") == "internal";
   settings.time_centred_pressure = scene.numerics.flag("time_centred_pressure");
   settings.reprojected_half_step = scene.numerics.text("half_step_velocity") == "reprojected";
@@ -25,6 +31,7 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   settings.sort_interval = scene.numerics.integer("sort_interval");
   settings.c_linear = scene.viscosity.real("linear");
   settings.c_quadratic = scene.viscosity.real("quadratic");
+  settings.viscosity_limited = scene.viscosity.text("limiter") == "uniform_compression";
   settings.cfl = scene.run.real("cfl");
   settings.max_dt = scene.run.real("max_dt");
   settings.max_volume_change = scene.run.real("max_volume_change");

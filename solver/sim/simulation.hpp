@@ -33,14 +33,21 @@ struct Material {
 /// Scheme settings resolved from the scene.
 struct SchemeSettings {
   ShapeKind shape = ShapeKind::Gimp;
-  double flip = 1.0;            ///< 1 = FLIP, 0 = PIC
-  double flip_in_shocks = 1.0;  ///< blend where the viscosity dominates
-  double shock_share = 0.1;     ///< q / (P + q) at which the shock blend is fully on
+  double flip = 1.0;                  ///< 1 = FLIP, 0 = PIC
+  double flip_in_shocks = 1.0;        ///< blend where the viscosity dominates
+  double shock_share = 0.1;           ///< q / (P + q) at which the shock blend is fully on
+  double noise_smoothing = 0;         ///< quiet FLIP: relaxation of noisy velocities to node means (0: off)
+  double noise_level = 0.02;          ///< noise / c at which noise_smoothing is fully on
+  double shock_wake_steps = 10;       ///< e-folding steps of the shock switch behind the front
+  double state_smoothing = 0;         ///< M7: relaxation of 1/rho and E to node means behind shocks (0: off)
+  double state_spread_limit = 0.1;    ///< M7 off where 1/rho varies over a node by this (relative std)
+  double front_energy_smoothing = 0;  ///< M7 in the front: relaxation of E to node means (0: off)
   bool smoothing_to_internal = true;
   bool time_centred_pressure = true;
   bool reprojected_half_step = false;  ///< v^{n+1/2} = v^n + P I dv / 2 (else the grid midpoint v^n + dv / 2)
   double max_half_width = 1.0;         ///< cap on particle half-width [cm] (set from cells)
   double c_linear = 0.2, c_quadratic = 2.0;
+  bool viscosity_limited = false;  ///< q off where the compression is uniform over neighbouring nodes
   double cfl = 0.4, max_dt = 1e30;
   double max_volume_change = 0.2;        ///< dt |div v| bound
   bool contact = false;                  ///< [contact]: one velocity field per body

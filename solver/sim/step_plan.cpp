@@ -26,10 +26,14 @@ StepPlan core_stages(const Simulation& sim) {
                   "node mass and momentum, v_i^n",
                   &project_to_grid,
                   {{"shape", "particles.mass", "particles.velocity"}, {"grid.mass", "grid.velocity_n"}, {}}});
-  const StageContract at_n{{"shape", "grid.velocity_n", "particles.position", "particles.density",
-                            "particles.sound_speed", "particles.pressure"},
-                           {"particles.div_n", "particles.visc_q", "particles.stress_half", "grid.held_velocity_n"},
-                           {}};
+  StageContract at_n{{"shape", "grid.velocity_n", "particles.position", "particles.density", "particles.sound_speed",
+                      "particles.pressure"},
+                     {"particles.div_n", "particles.visc_q", "particles.stress_half", "grid.held_velocity_n"},
+                     {}};
+  if (sim.settings.viscosity_limited) {  // node means of div v (viscosity.limiter)
+    at_n.reads.push_back("grid.mass");
+    at_n.scratch.push_back("grid.force");
+  }
   if (sim.settings.time_centred_pressure) {
     plan.push_back({"pressure_at_n", "div v^n, q and P^n + q: the predictor's start", &pressure_at_n, at_n});
     plan.push_back({"predict_density_energy",
@@ -42,8 +46,8 @@ StepPlan core_stages(const Simulation& sim) {
                     "P + q at n+1/2: the EOS per material at rho*, E*",
                     &pressure_at_half_step,
                     {{"particles.rho_work", "particles.energy_work", "particles.visc_q"},
-                     {"particles.stress_half"},
-                     {"particles.sound_speed"}}});  // c* (unused) until equation_of_state
+                     {"particles.stress_half", "particles.sound_speed_half"},  // c* until equation_of_state
+                     {}}});
   } else {
     plan.push_back({"pressure_at_n", "P + q at time n (first order in time)", &pressure_at_n, at_n});
   }

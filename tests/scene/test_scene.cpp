@@ -146,14 +146,26 @@ TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
   std::vector<std::string> names;
   for (const auto& st : sim.plan) names.push_back(st.name);
   const std::vector<std::string> expected{
-      "locate_particles", "project_to_grid", "pressure_at_n",    "predict_density_energy", "pressure_at_half_step",
-      "node_forces",      "advance_nodes",   "update_particles", "equation_of_state",      "choose_time_step"};
+      "locate_particles",  "project_to_grid", "pressure_at_n",    "predict_density_energy", "pressure_at_half_step",
+      "node_forces",       "advance_nodes",   "audit_work_start", "update_particles",       "audit_work_mid",
+      "equation_of_state", "audit_work_end",  "choose_time_step"};
   EXPECT_EQ(names, expected);
-  // The shock-switched smoothing stage joins the plan only when asked for.
-  const auto smoothed_scene = testing::scene_from_text(kMinimal, {"numerics.flip_in_shocks=0.9"});
+  // The shock switch and the smoothings join the plan only when asked for; the audit only with a fluid.
+  const auto smoothed_scene =
+      testing::scene_from_text(kMinimal, {"numerics.flip_in_shocks=0.9", "numerics.state_smoothing=0.3"});
   Simulation smoothed(smoothed_scene);
-  ASSERT_EQ(smoothed.plan.size(), expected.size() + 1);
-  EXPECT_EQ(smoothed.plan[8].name, "smooth_velocity_in_shocks");
+  names.clear();
+  for (const auto& st : smoothed.plan) names.push_back(st.name);
+  const std::vector<std::string> with_smoothing{
+      "locate_particles",       "project_to_grid",           "pressure_at_n",
+      "predict_density_energy", "pressure_at_half_step",     "node_forces",
+      "advance_nodes",          "audit_work_start",          "update_particles",
+      "detect_shocks",          "smooth_velocity_in_shocks", "smooth_state_in_shocks",
+      "audit_work_mid",         "equation_of_state",         "audit_work_end",
+      "choose_time_step"};
+  EXPECT_EQ(names, with_smoothing);
+  const auto unchecked = testing::scene_from_text(kMinimal, {"run.instability_check=false"});
+  EXPECT_EQ(Simulation(unchecked).plan.size(), expected.size() - 3);
   const auto open =
       testing::scene_from_text(kMinimal, {"boundaries.x_max=outflow", "numerics.time_centred_pressure=false"});
   Simulation sim2(open);

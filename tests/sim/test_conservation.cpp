@@ -74,7 +74,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{"axisymmetric", {"numerics.sort_interval=7"}},
                       Variant{"planar", {"numerics.half_step_velocity=reprojected"}},
                       Variant{"axisymmetric", {"numerics.half_step_velocity=reprojected"}},
-                      Variant{"planar", {"numerics.flip=0.9", "numerics.half_step_velocity=reprojected"}}),
+                      Variant{"planar", {"numerics.flip=0.9", "numerics.half_step_velocity=reprojected"}},
+                      Variant{"planar", {"numerics.flip_in_shocks=0.7", "numerics.state_smoothing=0.3"}},
+                      Variant{"axisymmetric", {"numerics.flip_in_shocks=0.7", "numerics.state_smoothing=0.3"}},
+                      Variant{"planar", {"numerics.flip_in_shocks=0.7", "numerics.smoothing_energy=ledger"}}),
     [](const auto& info) { return "v" + std::to_string(info.index) + "_" + info.param.geometry; });
 
 TEST(ClosedBoxLedger, SmoothingToLedgerIsBookedAndPositive) {

@@ -416,21 +416,37 @@ def test_default_at_cfl_one_is_bounded(sweep):
     assert ok
 
 
+# Unstable settings that the instability audit (processes/stability_audit) stops with exit 3.
+CAUGHT = {
+    # numerics.time_centred_pressure = false at CFL 0.8 on the standing wave: was exit 0 with an
+    # L1 velocity error 3.5e5 x the wave amplitude at t = 8; the pressure at time n makes the
+    # scheme anti-dissipative (the fluid's irreversible heat falls as its kinetic energy grows),
+    # and the audit stops it at step ~227 (t ~ 4.8), before the error has left round-off by much.
+    ("pressure_at_n", 0.8),
+}
+# Unstable settings that still end with exit 0 (strict xfails, numbers in the reason).
 UNSTABLE = {
-    ("pressure_at_n", 0.8): (
-        "numerics.time_centred_pressure = false is unstable on smooth flow and the run "
-        "ends with exit 0 and garbage: standing wave (eps 1e-6, 32 cells) at CFL 0.8, "
-        "t = 8: L1 velocity error 3.5e5 x the wave amplitude (the noise saturates near "
-        "|u| ~ c); the largest CFL that stays bounded to t = 8 is 0.39, and the growth is "
-        "there at CFL 0.3 (max error 1.7e4 x by t = 16) and 0.1 (2 x by t = 32). Scene-only "
-        "reproducer: verification/stiff/pressure_step.toml with run.cfl = 0.8: max |u| "
-        "5e-7 -> 5e-2 by t = 8"),
     ("linear_hats", 0.4): (
         "numerics.shape = linear on the standing wave (32 cells, CFL 0.4, t = 8) ends with "
         "exit 0 and an L1 velocity error 2.1e5 x the wave amplitude, at every CFL of the "
-        "ladder (2.1e5 .. 3.1e5 x): the point-value hats fail the patch test, the background "
-        "pressure drives spurious motion once particle volumes change"),
+        "ladder (2.1e5 .. 3.1e5 x): the point-value hats fail the patch test. The audit does not "
+        "see it: the irreversible heat grows (+5.7e-2 of the internal energy by t = 8), what "
+        "goes wrong is volume consistency: the particles' total volume grows 3.5x inside the "
+        "closed box. A check of it (particle volumes against the space they fill) would also "
+        "stop the Sedov runs, whose near-vacuum core particles reach 1e27 x their cell's volume "
+        "(the near-vacuum problem, not yet fixed)"),
 }
+
+
+@pytest.mark.parametrize("variant,cfl", sorted(CAUGHT), ids=lambda v: str(v))
+def test_unstable_setting_is_stopped(sweep, variant, cfl):
+    """An anti-dissipative setting ends with exit 3 and the audit's message, not exit 0."""
+    p = sweep[("smooth", variant, cfl)]
+    print(f"{variant} at CFL {cfl} (smooth): exit {p['returncode']}; {p['stderr'][-300:]}")
+    ok = CASE.gate(f"{variant} at CFL {cfl}: stopped with exit 3", float(p["returncode"] == 3), ">=", 1.0,
+                   "the instability audit stops it (numerical failure), exit code "
+                   f"{p['returncode']}")
+    assert ok and "instability" in p["stderr"]
 
 
 @pytest.mark.parametrize("variant,cfl", [

@@ -1,0 +1,32 @@
+// The shock switch that both smoothings read. Inside a front the artificial viscosity carries a
+// large share of the stress (q / (q + |P|) >= shock_share there and ~0 in smooth flow, where
+// q ~ amplitude * P), which is the front switch. The particle-scale noise of FLIP is made in the
+// front but lives behind it: particles cross the front at different phases of the grid and
+// leave with different velocities and entropies at one pressure. The wake switch remembers the
+// front for shock_wake_steps steps (an exponential decay per step), so the smoothing also reaches
+// the particles that have just left the front, where the pressure is already uniform.
+#include <algorithm>
+#include <cmath>
+
+#include "processes/shock_smoothing/shock_smoothing_process.hpp"
+#include "sim/simulation.hpp"
+
+namespace inchm {
+
+void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
+  auto& ps = sim.particles;
+  std::vector<double>& front = *sw.front;
+  std::vector<double>& wake = *sw.wake;
+  const double share_full = sim.settings.shock_share;
+  const double decay = std::exp(-1.0 / sim.settings.shock_wake_steps);
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    const double q = ps.visc_q[p];
+    const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + 1e-300) : 0.0;
+    front[p] = std::min(1.0, share / share_full);
+    wake[p] = std::max(front[p], wake[p] * decay);
+  }
+}
+
+}  // namespace inchm

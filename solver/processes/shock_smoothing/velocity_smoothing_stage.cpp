@@ -1,0 +1,125 @@
+// Velocity smoothing behind a shock switch (M5): where the wake switch is on, each particle's
+// velocity relaxes towards the local mass-weighted mean of the new particle velocities. The
+// relaxation is written node by node,
+//   v_p <- v_p - d_p,   d_p = sum_i S_ip beta_i (v_p - vbar_i),   vbar_i = sum_p S_ip m_p v_p / M_i,
+// (sums over the fluid particles, M_i = sum_p S_ip m_p over them) so
+// sum_p m_p d_p = sum_i beta_i (sum_p S_ip m_p v_p - M_i vbar_i) = 0: momentum is conserved
+// exactly for any node weights beta_i, which a per-particle PIC/FLIP blend is not.
+//
+// The kinetic energy removed splits exactly into non-negative particle shares. With
+// a_p = sum_i S_ip beta_i |v_p - vbar_i|^2, and sum_p S_ip m_p (v_p - vbar_i) = 0 at every node,
+//   K - K' = sum_p m_p (v_p . d_p - |d_p|^2 / 2) = sum_p m_p (a_p - |d_p|^2 / 2),
+// and |d_p|^2 <= (sum_i S_ip beta_i) a_p <= a_p (Cauchy-Schwarz, beta_i <= 1), so each share
+// h_p = m_p (a_p - |d_p|^2 / 2) >= m_p a_p / 2 >= 0 is the particle's own: its internal energy
+// takes it (or the ledger does, numerics.smoothing_energy = "ledger"). The energy is conserved
+// to round-off and nothing crosses the domain (the open problem of the earlier, global split,
+// which took energy removed at the Sedov front into the hot near-vacuum core).
+#include <algorithm>
+#include <cmath>
+
+#include "processes/shock_smoothing/shock_smoothing_process.hpp"
+#include "sim/simulation.hpp"
+#include "stages/parallel.hpp"
+#include "stages/stages.hpp"
+#include "stages/stencil.hpp"
+
+namespace inchm {
+
+void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
+  auto& ps = sim.particles;
+  Grid& g = sim.grid;
+  const double beta_max = 1.0 - sim.settings.flip_in_shocks;
+  const std::vector<double>& wake = *sw.wake;
+  // Node sums over the fluid particles of m v (into delta_x/y, free after update_particles), of
+  // m * switch and of m (into force_x/y, likewise free). Solids do not take part: a solid's
+  // velocity field carries its elastic waves and its impact (smoothing it in the EFP's
+  // penetrator, where the wake switch is on during the whole perforation, cut the depth reached
+  // at h = 0.2 from 3.85 to 1.27 cm).
+  std::vector<double>& mvx = g.delta_x;
+  std::vector<double>& mvy = g.delta_y;
+  std::vector<double>& mswitch = g.force_x;
+  std::vector<double>& mfluid = g.force_y;
+  const auto fluid = [&](std::size_t p) { return !sim.materials[ps.material[p]].strength; };
+  scatter_to_nodes<4>(ps.size(), g, {mvx.data(), mvy.data(), mswitch.data(), mfluid.data()}, sim.scatter_buffer,
+                      [&](std::size_t p, std::array<double*, 4>& out) {
+                        if (!fluid(p)) return;
+                        const double m = ps.mass[p];
+                        for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+                          out[0][i] += s * m * ps.u[p];
+                          out[1][i] += s * m * ps.w[p];
+                          out[2][i] += s * m * wake[p];
+                          out[3][i] += s * m;
+                        });
+                      });
+  const double beta_noise = sim.settings.noise_smoothing;
+  for_active_nodes(g, [&](std::size_t i) {
+    const double m = mfluid[i];
+    if (m > 0.0) {
+      mvx[i] /= m;  // vbar_i
+      mvy[i] /= m;
+      mswitch[i] = beta_max * std::min(1.0, mswitch[i] / m);  // beta_i from the shock switch
+    } else {
+      mvx[i] = mvy[i] = mswitch[i] = 0.0;
+    }
+  });
+  if (beta_noise > 0.0) {
+    // The noise switch: a fluid particle whose velocity departs from the grid's interpolation of
+    // the node means, |v_p - sum_i S_ip vbar_i|, by noise_level of its sound speed carries
+    // particle-scale noise the grid cannot see (FLIP's null space). Its node sums (m * switch)
+    // are summed like the shock switch's, and the two node weights add (capped at 1).
+    std::vector<double>& noisy = ps.rho_work;
+    const double level = sim.settings.noise_level;
+    const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      noisy[p] = 0.0;
+      if (!fluid(p)) continue;
+      double ux = 0, uy = 0;
+      for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+        ux += s * mvx[i];
+        uy += s * mvy[i];
+      });
+      const double dev = std::hypot(ps.u[p] - ux, ps.w[p] - uy);
+      noisy[p] = std::min(1.0, dev / (level * ps.sound_speed[p] + 1e-300));
+    }
+    std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
+    scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,
+                        [&](std::size_t p, std::array<double*, 1>& out) {
+                          if (!fluid(p)) return;
+                          const double mn = ps.mass[p] * noisy[p];
+                          for_each_node<Walk::Padded>(
+                              g, sim.shape, p, [&](std::size_t i, double s, double, double) { out[0][i] += s * mn; });
+                        });
+    for_active_nodes(g, [&](std::size_t i) {
+      const double m = mfluid[i];
+      if (m > 0.0) mswitch[i] = std::min(1.0, mswitch[i] + beta_noise * std::min(1.0, m_noise[i] / m));
+    });
+  }
+  std::vector<double>& heat = ps.rho_work;  // free scratch after the predictor
+  const auto removed = parallel_sums<1>(ps.size(), [&](std::size_t p, std::array<double, 1>& acc) {
+    heat[p] = 0.0;
+    if (!fluid(p)) return;
+    double dx = 0, dy = 0, a = 0;
+    for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+      const double b = s * mswitch[i];
+      const double ex = ps.u[p] - mvx[i], ey = ps.w[p] - mvy[i];
+      dx += b * ex;
+      dy += b * ey;
+      a += b * (ex * ex + ey * ey);
+    });
+    heat[p] = ps.mass[p] * (a - 0.5 * (dx * dx + dy * dy));
+    acc[0] += heat[p];
+    ps.u[p] -= dx;
+    ps.w[p] -= dy;
+  })[0];
+  sim.ledger["smoothing_dissipation"] += removed;
+  if (!sim.settings.smoothing_to_internal) {
+    sim.ledger["smoothing_to_ledger"] += removed;
+    return;
+  }
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) ps.energy[p] += heat[p] / ps.mass[p];
+}
+
+}  // namespace inchm
