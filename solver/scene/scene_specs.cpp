@@ -72,7 +72,7 @@ const BlockSpec& numerics() {
                 "where it departs from the grid's velocity by noise_level of its sound speed (momentum kept, heat "
                 "to the particle's own E); 0: off",
                 "[0, 1]"),
-       quantity("noise_level", "0.02", units::dimensionless(),
+       quantity("noise_level", "0.01", units::dimensionless(),
                 "particle-scale velocity noise, as a share of the sound speed, at which noise_smoothing is fully on",
                 "> 0"),
        quantity("shock_wake_steps", "10", units::dimensionless(),

@@ -37,7 +37,7 @@ struct SchemeSettings {
   double flip_in_shocks = 1.0;        ///< blend where the viscosity dominates
   double shock_share = 0.1;           ///< q / (P + q) at which the shock blend is fully on
   double noise_smoothing = 0;         ///< quiet FLIP: relaxation of noisy velocities to node means (0: off)
-  double noise_level = 0.02;          ///< noise / c at which noise_smoothing is fully on
+  double noise_level = 0.01;          ///< noise / c at which noise_smoothing is fully on
   double shock_wake_steps = 10;       ///< e-folding steps of the shock switch behind the front
   double state_smoothing = 0;         ///< M7: relaxation of 1/rho and E to node means behind shocks (0: off)
   double state_spread_limit = 0.1;    ///< M7 off where 1/rho varies over a node by this (relative std)
