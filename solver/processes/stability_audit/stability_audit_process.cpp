@@ -109,6 +109,17 @@ class StabilityAuditProcess final : public Process {
        << heat << " g cm^2/us^2, below -(" << tolerance_ << " x the fluid's kinetic energy " << kinetic
        << " (run.instability_tolerance) + 1e-12 x its internal energy " << sums[0] << "), at t = " << sim.time
        << " us, step " << sim.step;
+    // Where: the fluid particle that moves fastest against its sound speed (the spurious motion's peak).
+    std::size_t worst = ps.size();
+    double worst_mach = -1.0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+      if (!fluid(sim, p)) continue;
+      const double mach = std::hypot(ps.u[p], ps.w[p]) / (ps.sound_speed[p] + 1e-300);
+      if (mach > worst_mach) worst_mach = mach, worst = p;
+    }
+    if (worst < ps.size())
+      os << "; fastest fluid particle against its sound speed: id " << ps.id[worst] << " at (" << ps.x[worst] << ", "
+         << ps.y[worst] << ") cm, |v| = " << std::hypot(ps.u[worst], ps.w[worst]) << " cm/us = " << worst_mach << " c";
     throw NumericalFailure(os.str());
   }
 
