@@ -67,6 +67,8 @@ class Simulation {
   explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry());
 
   const scene::Scene& scene() const { return *scene_; }
+  /// Whether particle p's material is a fluid (no strength): what the gas-dynamic options act on.
+  bool is_fluid(std::size_t p) const { return !materials[particles.material[p]].strength; }
   Geometry geometry;
   Grid grid;
   ParticleStore particles;

@@ -69,7 +69,7 @@ void pressure_at_n(Simulation& sim) {
   for (std::size_t p = 0; p < n; ++p) {
     const double div = ps.div_n[p];
     double q = viscous_pressure(sim.settings, h, ps.density[p], ps.sound_speed[p], div);
-    if (q > 0.0 && !sim.materials[ps.material[p]].strength) {
+    if (q > 0.0 && sim.is_fluid(p)) {
       double mean = 0.0;
       for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) { mean += s * m_div[i]; });
       const double phi = std::min(1.0, mean / div);
@@ -96,9 +96,9 @@ void predict_density_energy(Simulation& sim) {
 void pressure_at_half_step(Simulation& sim) {
   auto& ps = sim.particles;
   const std::size_t n = ps.size();
-  // The EOS's sound speed at n+1/2 is not used: it goes to sound_speed, which no stage reads
-  // before equation_of_state writes c^{n+1} there (the step plan's contract says so and the
-  // plan check enforces it), instead of an array of its own (8 bytes a particle).
+  // The EOS's sound speed at n+1/2 goes to sound_speed (the contract's particles.sound_speed_half,
+  // read only by the quiet-FLIP switch) until equation_of_state writes c^{n+1} there, instead of
+  // an array of its own (8 bytes a particle).
   for (const auto& m : sim.materials)
     m.eos->evaluate(
         {&m.particles, ps.rho_work.data(), ps.energy_work.data(), ps.stress_half.data(), ps.sound_speed.data()});

@@ -80,7 +80,7 @@ def run_point(case: str, variant: str, cfl: float, root: Path) -> Dict:
         proc = run_inchm(VERIFICATION_DIR / c.scene, out, sets=c.sets(SHOCK_CELLS) + sets,
                          timeout=TIMEOUT)
     point = {"case": case, "variant": variant, "cfl": cfl, "returncode": proc.returncode,
-             "stderr": proc.stderr[-400:], "error": float("nan"), "floors": None,
+             "stderr": proc.stderr[-1000:], "error": float("nan"), "floors": None,
              "steps": None, "wall_seconds": None}
     if (out / "summary.json").is_file():
         s = read_summary(out)

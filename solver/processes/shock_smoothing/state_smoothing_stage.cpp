@@ -50,11 +50,10 @@ void smooth_state_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   std::vector<double>& m_fluid = g.force_y;
   std::vector<double>& m_front = g.half_y;
   const double beta_front = sim.settings.front_energy_smoothing;
-  const auto fluid = [&](std::size_t p) { return !sim.materials[ps.material[p]].strength; };
   scatter_to_nodes<6>(ps.size(), g,
                       {m_tau.data(), m_energy.data(), m_tau2.data(), m_switch.data(), m_fluid.data(), m_front.data()},
                       sim.scatter_buffer, [&](std::size_t p, std::array<double*, 6>& out) {
-                        if (!fluid(p)) return;
+                        if (!sim.is_fluid(p)) return;
                         const double m = ps.mass[p], tau = 1.0 / ps.density[p], e = ps.energy[p];
                         const double on = wake[p] * (1.0 - front[p]);
                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
@@ -82,7 +81,7 @@ void smooth_state_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
-    if (!fluid(p)) continue;
+    if (!sim.is_fluid(p)) continue;
     double b = 0, tau_mean = 0, e_mean = 0, bf = 0;
     for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
       const double w = s * m_switch[i];

@@ -39,10 +39,9 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   std::vector<double>& mvy = g.delta_y;
   std::vector<double>& mswitch = g.force_x;
   std::vector<double>& mfluid = g.force_y;
-  const auto fluid = [&](std::size_t p) { return !sim.materials[ps.material[p]].strength; };
   scatter_to_nodes<4>(ps.size(), g, {mvx.data(), mvy.data(), mswitch.data(), mfluid.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 4>& out) {
-                        if (!fluid(p)) return;
+                        if (!sim.is_fluid(p)) return;
                         const double m = ps.mass[p];
                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
                           out[0][i] += s * m * ps.u[p];
@@ -73,7 +72,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
 #pragma omp parallel for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
       noisy[p] = 0.0;
-      if (!fluid(p)) continue;
+      if (!sim.is_fluid(p)) continue;
       double ux = 0, uy = 0;
       for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
         ux += s * mvx[i];
@@ -85,7 +84,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
     std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
     scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,
                         [&](std::size_t p, std::array<double*, 1>& out) {
-                          if (!fluid(p)) return;
+                          if (!sim.is_fluid(p)) return;
                           const double mn = ps.mass[p] * noisy[p];
                           for_each_node<Walk::Padded>(
                               g, sim.shape, p, [&](std::size_t i, double s, double, double) { out[0][i] += s * mn; });
@@ -95,10 +94,11 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       if (m > 0.0) mswitch[i] = std::min(1.0, mswitch[i] + beta_noise * std::min(1.0, m_noise[i] / m));
     });
   }
-  std::vector<double>& heat = ps.rho_work;  // free scratch after the predictor
+  // Each particle's heat share h_p goes to its own E in the same pass (or, with
+  // numerics.smoothing_energy = "ledger", only to the ledger).
+  const bool to_internal = sim.settings.smoothing_to_internal;
   const auto removed = parallel_sums<1>(ps.size(), [&](std::size_t p, std::array<double, 1>& acc) {
-    heat[p] = 0.0;
-    if (!fluid(p)) return;
+    if (!sim.is_fluid(p)) return;
     double dx = 0, dy = 0, a = 0;
     for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
       const double b = s * mswitch[i];
@@ -107,19 +107,14 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       dy += b * ey;
       a += b * (ex * ex + ey * ey);
     });
-    heat[p] = ps.mass[p] * (a - 0.5 * (dx * dx + dy * dy));
-    acc[0] += heat[p];
+    const double heat = ps.mass[p] * (a - 0.5 * (dx * dx + dy * dy));
+    acc[0] += heat;
     ps.u[p] -= dx;
     ps.w[p] -= dy;
+    if (to_internal) ps.energy[p] += heat / ps.mass[p];
   })[0];
   sim.ledger["smoothing_dissipation"] += removed;
-  if (!sim.settings.smoothing_to_internal) {
-    sim.ledger["smoothing_to_ledger"] += removed;
-    return;
-  }
-  const std::size_t n = ps.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t p = 0; p < n; ++p) ps.energy[p] += heat[p] / ps.mass[p];
+  if (!to_internal) sim.ledger["smoothing_to_ledger"] += removed;
 }
 
 }  // namespace inchm

@@ -66,8 +66,7 @@ class StabilityAuditProcess final : public Process {
  private:
   /// The particles audited: fluids whose pressure is their EOS's (no fracture model).
   static bool fluid(const Simulation& sim, std::size_t p) {
-    const Material& m = sim.materials[sim.particles.material[p]];
-    return !m.strength && !m.fracture;
+    return sim.is_fluid(p) && !sim.materials[sim.particles.material[p]].fracture;
   }
 
   void start(Simulation& sim) {
@@ -107,8 +106,8 @@ class StabilityAuditProcess final : public Process {
           "(an anti-dissipative scheme, e.g. numerics.time_centred_pressure = false above its CFL limit): the "
           "irreversible heat since the start is "
        << heat << " g cm^2/us^2, below -(" << tolerance_ << " x the fluid's kinetic energy " << kinetic
-       << " (run.instability_tolerance) + 1e-12 x its internal energy " << sums[0] << "), at t = " << sim.time
-       << " us, step " << sim.step;
+       << " (run.instability_tolerance) + " << kRoundOff << " x its internal energy " << sums[0]
+       << "), at t = " << sim.time << " us, step " << sim.step;
     // Where: the fluid particle that moves fastest against its sound speed (the spurious motion's peak).
     std::size_t worst = ps.size();
     double worst_mach = -1.0;
