@@ -101,6 +101,39 @@ double contact_mixing(double spread_limit) {
   return worst;
 }
 
+TEST(StateSmoothing, DomainsTakeTheVolumeAlongTheGradient) {
+  // A gas strip on the start layout with tau varying along x only: the volume the smoothing moves
+  // must stay along x. Spread over both directions (as the update's area rescale would), it
+  // stretched the domains across a 1D flow until their tails reached the next node row and the
+  // rows drifted apart (Sod along x: |v_y| 5e-3 at the shock).
+  static const auto scene = testing::scene_from_text(
+      "[run]\nend_time = 1.0\n[grid]\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.125\ncell = 0.03125\n"
+      "[boundaries]\nx_min = \"wall\"\nx_max = \"wall\"\ny_min = \"wall\"\ny_max = \"wall\"\n"
+      "[[materials]]\nname = \"gas\"\n[materials.eos]\ntype = \"ideal_gas\"\ngamma = 1.4\n"
+      "[[bodies]]\nmaterial = \"gas\"\ndensity = 1.0\npressure = 1.0\n"
+      "[bodies.shape]\ntype = \"rectangle\"\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.125\n",
+      {"numerics.state_smoothing=0.5"});
+  Simulation sim(scene);
+  seed_particles(sim);
+  auto& ps = sim.particles;
+  const double quarter = 0.25 * sim.grid.h();
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    const double tau = 1.0 + 0.2 * std::sin(12.0 * ps.x[p]);
+    ps.density[p] = 1.0 / tau;
+    ps.volume[p] = ps.mass[p] * tau;
+    ps.half_x[p] = ps.volume[p] / (4.0 * quarter);
+  }
+  locate_particles(sim);
+  const std::vector<double> volume0 = ps.volume;
+  ForcedSwitch sw(ps.size());
+  smooth_state_in_shocks(sim, sw.view());
+  EXPECT_NE(ps.volume, volume0);
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    ASSERT_NEAR(4.0 * ps.half_x[p] * ps.half_y[p], ps.volume[p], 1e-13 * ps.volume[p]) << p;  // planar: unit depth
+    ASSERT_NEAR(ps.half_y[p], quarter, 1e-14 * quarter) << p;
+  }
+}
+
 TEST(StateSmoothing, SpreadLimitKeepsAContactSharp) {
   // With the default limit (0.1) the nodes on the contact are off: one full-strength pass moves
   // the particles next to it by a few per cent of their side's tau (measured 3.4 %, from the

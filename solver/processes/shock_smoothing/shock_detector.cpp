@@ -12,6 +12,15 @@
 #include "sim/simulation.hpp"
 
 namespace inchm {
+namespace {
+/// Velocity jumps across a cell below this share of the particle's speed (flow and sound) are
+/// round-off, not a shock. Without the floor, a cold gas (P = 0, Noh's inflow) counted every
+/// particle whose divergence came out negative by round-off as a full front: the switch flickered
+/// between 0 and 1 from particle to particle, and the smoothings it drives turned that into
+/// row-to-row differences of 1e-11 within five steps (a planar 1D run then grew transverse
+/// velocity to 1e-6).
+constexpr double kRoundOffJump = 1e-6;
+}  // namespace
 
 void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
   auto& ps = sim.particles;
@@ -23,7 +32,10 @@ void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
     const double q = ps.visc_q[p];
-    const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + 1e-300) : 0.0;
+    const double c = ps.sound_speed[p];
+    const double noise =
+        ps.density[p] * kRoundOffJump * kRoundOffJump * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p] + c * c);
+    const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + noise + 1e-300) : 0.0;
     front[p] = std::min(1.0, share / share_full);
     wake[p] = std::max(front[p], wake[p] * decay);
   }

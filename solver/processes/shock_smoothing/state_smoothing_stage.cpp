@@ -33,6 +33,27 @@
 #include "stages/stencil.hpp"
 
 namespace inchm {
+namespace {
+
+/// A GIMP domain takes the volume that the smoothing moves (ratio = new / old volume) along the
+/// direction in which the node means of tau vary: that is the direction the volume diffuses
+/// in. Spreading it evenly instead, as the update's area rescale would, stretched the domains
+/// across the flow in a 1D run (Sod along x: the y half-width grew past a quarter cell, the
+/// tails reached the next node row, and the rows drifted apart until |v_y| was 5e-3 at the
+/// shock, against 6e-14 without the smoothing). Half-widths scale by ratio^(g_x^2 / |g|^2) and
+/// ratio^(g_y^2 / |g|^2): their product is the ratio exactly, and a gradient along x leaves the
+/// y half-width unchanged to round-off.
+/// As in the update, no half-width beyond max_half.
+inline void reshape_along_gradient(ParticleStore& ps, std::size_t p, double ratio, double gx, double gy,
+                                   double max_half) {
+  const double g2 = gx * gx + gy * gy;
+  const double share_x = g2 > 0.0 ? gx * gx / g2 : 0.5;
+  const double log_ratio = std::log(ratio);
+  ps.half_x[p] = std::min(max_half, ps.half_x[p] * std::exp(share_x * log_ratio));
+  ps.half_y[p] = std::min(max_half, ps.half_y[p] * std::exp((1.0 - share_x) * log_ratio));
+}
+
+}  // namespace
 
 void smooth_state_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   auto& ps = sim.particles;
@@ -78,21 +99,26 @@ void smooth_state_in_shocks(Simulation& sim, const ShockSwitch& sw) {
     m_switch[i] = beta_max * std::min(1.0, m_switch[i] / m) * std::max(0.0, 1.0 - spread / spread_limit);  // beta_i
     m_front[i] = beta_front * std::min(1.0, m_front[i] / m);
   });
+  const bool gimp = sim.settings.shape == ShapeKind::Gimp;
+  const double max_half = sim.settings.max_half_width;
   const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
     if (!sim.is_fluid(p)) continue;
-    double b = 0, tau_mean = 0, e_mean = 0, bf = 0;
-    for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+    double b = 0, tau_mean = 0, e_mean = 0, bf = 0, grad_x = 0, grad_y = 0;
+    for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double dsx, double dsy) {
       const double w = s * m_switch[i];
       b += w;
       bf += s * m_front[i];
       tau_mean += w * m_tau[i];
       e_mean += (w + s * m_front[i]) * m_energy[i];
+      grad_x += dsx * m_tau[i];
+      grad_y += dsy * m_tau[i];
     });
     if (b == 0.0 && bf == 0.0) continue;
     const double tau = (1.0 - b) / ps.density[p] + tau_mean;
     ps.energy[p] = (1.0 - b - bf) * ps.energy[p] + e_mean;
+    if (gimp) reshape_along_gradient(ps, p, tau * ps.density[p], grad_x, grad_y, max_half);
     ps.density[p] = 1.0 / tau;
     ps.volume[p] = ps.mass[p] * tau;
   }
