@@ -9,15 +9,18 @@
 #include "processes/reprojection/reprojection_process.hpp"
 #include "processes/separation/separation_process.hpp"
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
+#include "processes/splitting/particle_splitting_process.hpp"
 #include "processes/stability_audit/stability_audit_process.hpp"
 #include "processes/strength/strength_process.hpp"
+#include "processes/volume_audit/volume_audit_process.hpp"
 
 namespace inchm {
 
 const ProcessRegistry& process_registry() {
   static const ProcessRegistry registry{
-      body_force_process(), contact_process(),    reprojection_process(),    strength_process(),
-      fracture_process(),   separation_process(), shock_smoothing_process(), stability_audit_process(),
+      body_force_process(),         contact_process(),      reprojection_process(),    strength_process(),
+      fracture_process(),           separation_process(),   shock_smoothing_process(), stability_audit_process(),
+      particle_splitting_process(), volume_audit_process(),
   };
   return registry;
 }

@@ -30,6 +30,15 @@ const BlockSpec& run() {
                 "how far below zero the fluid's irreversible heat may fall, as a share of its kinetic energy, "
                 "before the run stops",
                 "> 0"),
+       boolean("volume_check", "true",
+               "stop the run (exit 3) when the particles' volumes no longer fill the cells they occupy: the median "
+               "over interior cells of particle volume per cell volume departs from its first value "
+               "(processes/volume_audit)"),
+       quantity("volume_tolerance", "0.5", units::dimensionless(),
+                "how far the median fill may depart from its first value, as a factor 1 + this either way, before "
+                "the run stops",
+                "> 0"),
+       integer("volume_check_interval", "10", "steps between volume audits", ">= 1"),
        quantity("step_budget", "1e9", units::dimensionless(),
                 "the run fails (exit 3) when the steps still needed at the current dt, (end_time - t) / dt, exceed "
                 "this many (a time step collapsed from the first step on, e.g. by an absurd speed)",
@@ -69,8 +78,8 @@ const BlockSpec& numerics() {
                 "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)", "(0, 1]"),
        quantity("noise_smoothing", "0", units::dimensionless(),
                 "quiet FLIP: largest share by which a fluid particle's velocity relaxes per step to its node means "
-                "where it departs from the grid's velocity by noise_level of its sound speed (momentum kept, heat "
-                "to the particle's own E); 0: off",
+                "where it lies outside their range by noise_level of its sound speed (momentum kept, heat to the "
+                "particle's own E); 0: off",
                 "[0, 1]"),
        quantity("noise_level", "0.01", units::dimensionless(),
                 "particle-scale velocity noise, as a share of the sound speed, at which noise_smoothing is fully on",
@@ -88,6 +97,10 @@ const BlockSpec& numerics() {
                 "where the front switch is on (energy kept; an artificial heat flux through the shock that "
                 "spreads the wall heating of Noh's problem); 0: off",
                 "[0, 1]"),
+       quantity("split_volume", "0", units::dimensionless(),
+                "near-vacuum continuity: a fluid particle whose volume exceeds this many cells splits into four "
+                "that fill its domain (mass, momentum and energy kept); 0: off",
+                ">= 0"),
        quantity("state_spread_limit", "0.1", units::dimensionless(),
                 "M7 is off at a node where the fluid's 1/rho varies by this much (relative standard deviation): "
                 "contacts stay sharp",

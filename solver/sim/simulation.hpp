@@ -67,8 +67,14 @@ class Simulation {
   explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry());
 
   const scene::Scene& scene() const { return *scene_; }
-  /// Whether particle p's material is a fluid (no strength): what the gas-dynamic options act on.
-  bool is_fluid(std::size_t p) const { return !materials[particles.material[p]].strength; }
+  /// Whether particle p's material is a fluid without strength and without a fracture model:
+  /// what the gas-dynamic options and audits act on. A fracture model's failures open cracks
+  /// that a smoothing would average across (measured: quiet FLIP took 19 % of the speed of the
+  /// pulled bar's halves), and release stored tension the audit would book as negative heat.
+  bool is_fluid(std::size_t p) const {
+    const Material& m = materials[particles.material[p]];
+    return !m.strength && !m.fracture;
+  }
   Geometry geometry;
   Grid grid;
   ParticleStore particles;

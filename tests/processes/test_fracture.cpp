@@ -96,7 +96,7 @@ TEST(Fracture, OnlyAScenesWithAFractureModelHaveItsStagesAndFields) {
 
   const auto scene = testing::scene_from_text(spall_box());
   Simulation sim(scene);
-  ASSERT_EQ(sim.process_names, std::vector<std::string>{"fracture"});
+  ASSERT_EQ(sim.process_names, (std::vector<std::string>{"fracture", "volume_audit"}));
   const auto& plan = sim.plan;
   EXPECT_EQ(index_of(plan, "fracture_test"), index_of(plan, "equation_of_state") + 1);
   EXPECT_EQ(index_of(plan, "fracture_release"), index_of(plan, "pressure_at_half_step") + 1);

@@ -90,7 +90,7 @@ std::set<std::int32_t> fields_in(const Simulation& sim, double x_lo, double x_hi
 TEST(Separation, OnWithFragmentFieldsOnly) {
   const auto scene = testing::scene_from_text(strip(0, 0));
   Simulation sim(scene);
-  EXPECT_EQ(sim.process_names, (std::vector<std::string>{"contact", "fracture", "separation"}));
+  EXPECT_EQ(sim.process_names, (std::vector<std::string>{"contact", "fracture", "separation", "volume_audit"}));
   EXPECT_EQ(sim.grid.fields(), 16);
   const auto& plan = sim.plan;
   const auto at = [&](const std::string& name) {

@@ -148,7 +148,7 @@ TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
   const std::vector<std::string> expected{
       "locate_particles",  "project_to_grid", "pressure_at_n",    "predict_density_energy", "pressure_at_half_step",
       "node_forces",       "advance_nodes",   "audit_work_start", "update_particles",       "audit_work_mid",
-      "equation_of_state", "audit_work_end",  "choose_time_step"};
+      "equation_of_state", "audit_work_end",  "audit_volume",     "choose_time_step"};
   EXPECT_EQ(names, expected);
   // The shock switch and the smoothings join the plan only when asked for; the audit only with a fluid.
   const auto smoothed_scene =
@@ -162,10 +162,12 @@ TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
       "advance_nodes",          "audit_work_start",          "update_particles",
       "detect_shocks",          "smooth_velocity_in_shocks", "smooth_state_in_shocks",
       "audit_work_mid",         "equation_of_state",         "audit_work_end",
-      "choose_time_step"};
+      "audit_volume",           "choose_time_step"};
   EXPECT_EQ(names, with_smoothing);
   const auto unchecked = testing::scene_from_text(kMinimal, {"run.instability_check=false"});
   EXPECT_EQ(Simulation(unchecked).plan.size(), expected.size() - 3);
+  const auto no_volume_check = testing::scene_from_text(kMinimal, {"run.volume_check=false"});
+  EXPECT_EQ(Simulation(no_volume_check).plan.size(), expected.size() - 1);
   const auto open =
       testing::scene_from_text(kMinimal, {"boundaries.x_max=outflow", "numerics.time_centred_pressure=false"});
   Simulation sim2(open);

@@ -52,11 +52,21 @@ std::vector<std::string> names(const Simulation& sim) {
 TEST(StrengthPlan, SolidSceneGetsTheStrengthStagesAndFieldsGasSceneNone) {
   const auto solid_scene = testing::scene_from_text(solid_box("planar"));
   Simulation solid(solid_scene);
-  const std::vector<std::string> expected{"locate_particles",          "project_to_grid",   "pressure_at_n",
-                                          "predict_density_energy",    "predict_deviator",  "pressure_at_half_step",
-                                          "node_forces_with_deviator", "advance_nodes",     "update_deviator",
-                                          "update_particles",          "equation_of_state", "strength_state",
-                                          "choose_time_step",          "strength_time_step"};
+  const std::vector<std::string> expected{"locate_particles",
+                                          "project_to_grid",
+                                          "pressure_at_n",
+                                          "predict_density_energy",
+                                          "predict_deviator",
+                                          "pressure_at_half_step",
+                                          "node_forces_with_deviator",
+                                          "advance_nodes",
+                                          "update_deviator",
+                                          "update_particles",
+                                          "equation_of_state",
+                                          "strength_state",
+                                          "audit_volume",
+                                          "choose_time_step",
+                                          "strength_time_step"};
   EXPECT_EQ(names(solid), expected);
   seed_particles(solid);
   EXPECT_TRUE(solid.particles.has_strength);

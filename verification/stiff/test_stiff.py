@@ -416,52 +416,33 @@ def test_default_at_cfl_one_is_bounded(sweep):
     assert ok
 
 
-# Unstable settings that the instability audit (processes/stability_audit) stops with exit 3.
+# Unstable settings that an audit stops with exit 3.
 CAUGHT = {
     # numerics.time_centred_pressure = false at CFL 0.8 on the standing wave: was exit 0 with an
     # L1 velocity error 3.5e5 x the wave amplitude at t = 8; the pressure at time n makes the
     # scheme anti-dissipative (the fluid's irreversible heat falls as its kinetic energy grows),
-    # and the audit stops it at step ~227 (t ~ 4.8), before the error has left round-off by much.
+    # and the instability audit (processes/stability_audit) stops it at step ~227 (t ~ 4.8),
+    # before the error has left round-off by much.
     ("pressure_at_n", 0.8),
-}
-# Unstable settings that still end with exit 0 (strict xfails, numbers in the reason).
-UNSTABLE = {
-    ("linear_hats", 0.4): (
-        "numerics.shape = linear on the standing wave (32 cells, CFL 0.4, t = 8) ends with "
-        "exit 0 and an L1 velocity error 2.1e5 x the wave amplitude, at every CFL of the "
-        "ladder (2.1e5 .. 3.1e5 x): the point-value hats fail the patch test. The audit does not "
-        "see it: the irreversible heat grows (+5.7e-2 of the internal energy by t = 8), what "
-        "goes wrong is volume consistency: the particles' total volume grows 3.5x inside the "
-        "closed box. A check of it (particle volumes against the space they fill) would also "
-        "stop the Sedov runs, whose near-vacuum core particles reach 1e27 x their cell's volume "
-        "(the near-vacuum problem, not yet fixed)"),
+    # numerics.shape = linear at CFL 0.4: was exit 0 with an L1 velocity error 2.1e5 x the wave
+    # amplitude at t = 8 (the point-value hats fail the patch test). The irreversible heat grows
+    # there (+5.7e-2 of the internal energy by t = 8); what goes wrong is volume consistency: the
+    # median over interior cells of particle volume per cell volume is 1.01 at t = 2, 1.62 at 4,
+    # 4.14 at 8 (GIMP: 1.000 throughout). The volume audit (processes/volume_audit) stops it at
+    # step 420 (t = 3.6, median 1.51).
+    ("linear_hats", 0.4),
 }
 
 
 @pytest.mark.parametrize("variant,cfl", sorted(CAUGHT), ids=lambda v: str(v))
 def test_unstable_setting_is_stopped(sweep, variant, cfl):
-    """An anti-dissipative setting ends with exit 3 and the audit's message, not exit 0."""
+    """An unstable setting ends with exit 3 and an audit's message, not exit 0 with garbage."""
     p = sweep[("smooth", variant, cfl)]
     print(f"{variant} at CFL {cfl} (smooth): exit {p['returncode']}; {p['stderr'][-300:]}")
     ok = CASE.gate(f"{variant} at CFL {cfl}: stopped with exit 3", float(p["returncode"] == 3), ">=", 1.0,
-                   "the instability audit stops it (numerical failure), exit code "
+                   "an audit stops it (numerical failure), exit code "
                    f"{p['returncode']}")
     assert ok and "instability" in p["stderr"]
-
-
-@pytest.mark.parametrize("variant,cfl", [
-    pytest.param(v, c, marks=pytest.mark.xfail(strict=True, reason=r), id=f"{v}-{c}")
-    for (v, c), r in UNSTABLE.items()])
-def test_unstable_setting_fails_loudly(sweep, variant, cfl):
-    """An unstable setting ends with exit 3 (and a message), or completes with bounded
-    error; never exit 0 with garbage."""
-    p = sweep[("smooth", variant, cfl)]
-    print(f"{variant} at CFL {cfl} (smooth): exit {p['returncode']}, error {p['error']:.3e} "
-          f"(bound {_bound(sweep, 'smooth'):.3e}); {p['stderr'][-200:]}")
-    if p["returncode"] == 3:
-        assert "numerical failure" in p["stderr"] or "collapsed" in p["stderr"]
-    else:
-        assert p["returncode"] == 0 and cs.is_stable(p, _bound(sweep, "smooth"))
 
 
 def test_cfl_above_one_is_rejected():

@@ -16,6 +16,7 @@
 // which took energy removed at the Sedov front into the hot near-vacuum core).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
 #include "sim/simulation.hpp"
@@ -62,10 +63,14 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
     }
   });
   if (beta_noise > 0.0) {
-    // The noise switch: a fluid particle whose velocity departs from the grid's interpolation of
-    // the node means, |v_p - sum_i S_ip vbar_i|, by noise_level of its sound speed carries
-    // particle-scale noise the grid cannot see (FLIP's null space). Its node sums (m * switch)
-    // are summed like the shock switch's, and the two node weights add (capped at 1).
+    // The noise switch: a fluid particle whose velocity lies outside the range of its stencil's
+    // node means, by noise_level of its sound speed, carries particle-scale noise the grid
+    // cannot see (FLIP's null space). A resolved velocity field, however steep, lies inside that
+    // range (interpolation between nodes), so a rarefaction is left alone: measuring the
+    // departure from the interpolated mean instead, the switch came on in LeBlanc's fan, where the
+    // gas is cold and the curvature large, and its dissipation slowed the contact and the shock
+    // (L1(rho) 3.5e-3 -> 1.3e-2; with the range 4.5e-3). Its node sums (m * switch) are summed
+    // like the shock switch's, and the two node weights add (capped at 1).
     std::vector<double>& noisy = ps.rho_work;
     const double level = sim.settings.noise_level;
     const std::size_t n = ps.size();
@@ -73,13 +78,15 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
     for (std::size_t p = 0; p < n; ++p) {
       noisy[p] = 0.0;
       if (!sim.is_fluid(p)) continue;
-      double ux = 0, uy = 0;
+      double low_x = std::numeric_limits<double>::infinity(), high_x = -low_x, low_y = low_x, high_y = -low_x;
       for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
-        ux += s * mvx[i];
-        uy += s * mvy[i];
+        if (!(s > 0.0)) return;
+        low_x = std::min(low_x, mvx[i]), high_x = std::max(high_x, mvx[i]);
+        low_y = std::min(low_y, mvy[i]), high_y = std::max(high_y, mvy[i]);
       });
-      const double dev = std::hypot(ps.u[p] - ux, ps.w[p] - uy);
-      noisy[p] = std::min(1.0, dev / (level * ps.sound_speed[p] + 1e-300));
+      const double out_x = std::max(0.0, std::max(low_x - ps.u[p], ps.u[p] - high_x));
+      const double out_y = std::max(0.0, std::max(low_y - ps.w[p], ps.w[p] - high_y));
+      noisy[p] = std::min(1.0, std::hypot(out_x, out_y) / (level * ps.sound_speed[p] + 1e-300));
     }
     std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
     scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,

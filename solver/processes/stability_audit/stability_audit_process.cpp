@@ -65,9 +65,7 @@ class StabilityAuditProcess final : public Process {
 
  private:
   /// The particles audited: fluids whose pressure is their EOS's (no fracture model).
-  static bool fluid(const Simulation& sim, std::size_t p) {
-    return sim.is_fluid(p) && !sim.materials[sim.particles.material[p]].fracture;
-  }
+  static bool fluid(const Simulation& sim, std::size_t p) { return sim.is_fluid(p); }
 
   void start(Simulation& sim) {
     const auto& ps = sim.particles;
