@@ -25,6 +25,14 @@
 #include "stages/stencil.hpp"
 
 namespace inchm {
+namespace {
+/// Nodes with less weight than this do not set the range of the noise switch: a domain edge
+/// on a node line gives the next node a weight of round-off size (1e-11), which switched that
+/// node in and out of the range row by row and broke a 1D flow's symmetry (planar Noh:
+/// |v_y| 1.5e-4 by t = 0.6, against 1e-14 with the threshold).
+constexpr double kRangeWeight = 1e-3;
+constexpr double kRoundOffShare = 1e-6;
+}  // namespace
 
 void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   auto& ps = sim.particles;
@@ -80,13 +88,17 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       if (!sim.is_fluid(p)) continue;
       double low_x = std::numeric_limits<double>::infinity(), high_x = -low_x, low_y = low_x, high_y = -low_x;
       for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
-        if (!(s > 0.0)) return;
+        if (!(s > kRangeWeight)) return;
         low_x = std::min(low_x, mvx[i]), high_x = std::max(high_x, mvx[i]);
         low_y = std::min(low_y, mvy[i]), high_y = std::max(high_y, mvy[i]);
       });
       const double out_x = std::max(0.0, std::max(low_x - ps.u[p], ps.u[p] - high_x));
       const double out_y = std::max(0.0, std::max(low_y - ps.w[p], ps.w[p] - high_y));
-      noisy[p] = std::min(1.0, std::hypot(out_x, out_y) / (level * ps.sound_speed[p] + 1e-300));
+      // Departures below kRoundOffShare of the particle's speed are round-off: in a cold gas (c = 0)
+      // they would otherwise switch the smoothing fully on at random particles.
+      const double speed = std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p];
+      noisy[p] = std::min(1.0, std::hypot(out_x, out_y) /
+                                   (level * ps.sound_speed[p] + kRoundOffShare * speed + 1e-300));
     }
     std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
     scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,
