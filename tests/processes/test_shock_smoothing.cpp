@@ -101,18 +101,23 @@ double contact_mixing(double spread_limit) {
   return worst;
 }
 
-TEST(StateSmoothing, DomainsTakeTheVolumeAlongTheGradient) {
-  // A gas strip on the start layout with tau varying along x only: the volume the smoothing moves
-  // must stay along x. Spread over both directions (as the update's area rescale would), it
-  // stretched the domains across a 1D flow until their tails reached the next node row and the
-  // rows drifted apart (Sod along x: |v_y| 5e-3 at the shock).
-  static const auto scene = testing::scene_from_text(
+/// A gas strip of 32 x 4 cells on its start layout (four particles per cell) with one option set.
+scene::Scene gas_strip(const std::string& option) {
+  return testing::scene_from_text(
       "[run]\nend_time = 1.0\n[grid]\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.125\ncell = 0.03125\n"
       "[boundaries]\nx_min = \"wall\"\nx_max = \"wall\"\ny_min = \"wall\"\ny_max = \"wall\"\n"
       "[[materials]]\nname = \"gas\"\n[materials.eos]\ntype = \"ideal_gas\"\ngamma = 1.4\n"
       "[[bodies]]\nmaterial = \"gas\"\ndensity = 1.0\npressure = 1.0\n"
       "[bodies.shape]\ntype = \"rectangle\"\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 0.125\n",
-      {"numerics.state_smoothing=0.5"});
+      {option});
+}
+
+TEST(StateSmoothing, DomainsTakeTheVolumeAlongTheGradient) {
+  // A gas strip on the start layout with tau varying along x only: the volume the smoothing moves
+  // must stay along x. Spread over both directions (as the update's area rescale would), it
+  // stretched the domains across a 1D flow until their tails reached the next node row and the
+  // rows drifted apart (Sod along x: |v_y| 5e-3 at the shock).
+  static const auto scene = gas_strip("numerics.state_smoothing=0.5");
   Simulation sim(scene);
   seed_particles(sim);
   auto& ps = sim.particles;
@@ -143,6 +148,34 @@ TEST(StateSmoothing, SpreadLimitKeepsAContactSharp) {
   std::printf("contact mixing: limited %.4f, unlimited %.4f\n", limited, unlimited);
   EXPECT_LT(limited, 0.05);
   EXPECT_GT(unlimited, 5 * limited);
+}
+
+TEST(VelocitySmoothing, QuietFlipLeavesAResolvedFieldAloneAndDampsParticleNoise) {
+  static const auto scene = gas_strip("numerics.noise_smoothing=0.5");
+  Simulation sim(scene);
+  seed_particles(sim);
+  locate_particles(sim);
+  auto& ps = sim.particles;
+  // A steep but resolved velocity field: a particle lies inside the range of its nodes' means,
+  // or outside it only by the O(h^2 u'') of an extremum or the one-sided mean of a wall node,
+  // far below the noise level, so the switch stays (nearly) off however large the gradient
+  // (measured: the largest change 1.3e-3 c, at the particle next to the wall).
+  for (std::size_t p = 0; p < ps.size(); ++p) ps.u[p] = 0.3 * std::sin(6.0 * ps.x[p]), ps.w[p] = 0.0;
+  const std::vector<double> resolved = ps.u;
+  ForcedSwitch off(ps.size());
+  std::fill(off.wake.begin(), off.wake.end(), 0.0);  // no shock: only the noise switch can act
+  smooth_velocity_in_shocks(sim, off.view());
+  double largest = 0;
+  for (std::size_t p = 0; p < ps.size(); ++p)
+    largest = std::max(largest, std::abs(ps.u[p] - resolved[p]) / ps.sound_speed[p]);
+  EXPECT_LT(largest, 0.2 * sim.settings.noise_level);
+  // Particle-scale noise on top (alternate particles +-5 % of the sound speed): damped.
+  double before = 0, after = 0;
+  for (std::size_t p = 0; p < ps.size(); ++p) ps.u[p] += (p % 2 ? 0.05 : -0.05) * ps.sound_speed[p];
+  for (std::size_t p = 0; p < ps.size(); ++p) before += std::pow(ps.u[p] - resolved[p], 2);
+  smooth_velocity_in_shocks(sim, off.view());
+  for (std::size_t p = 0; p < ps.size(); ++p) after += std::pow(ps.u[p] - resolved[p], 2);
+  EXPECT_LT(after, 0.7 * before);
 }
 
 TEST(VelocitySmoothing, KeepsMomentumAndEnergyWithNonNegativeShares) {
