@@ -76,7 +76,7 @@ const BlockSpec& numerics() {
                 "blend used where the viscosity carries a large share of the stress (shock switch)", "[0, 1]"),
        quantity("shock_share", "0.1", units::dimensionless(),
                 "q / (P + q) above which flip_in_shocks applies fully (ramped linearly below)", "(0, 1]"),
-       quantity("noise_smoothing", "0", units::dimensionless(),
+       quantity("noise_smoothing", "0.3", units::dimensionless(),
                 "quiet FLIP: largest share by which a fluid particle's velocity relaxes per step to its node means "
                 "where it lies outside their range by noise_level of its sound speed (momentum kept, heat to the "
                 "particle's own E); 0: off",
@@ -88,7 +88,7 @@ const BlockSpec& numerics() {
                 "steps over which the shock switch decays (e-folding) after a particle has left the front: the "
                 "smoothings reach the wake the front leaves",
                 "> 0"),
-       quantity("state_smoothing", "0", units::dimensionless(),
+       quantity("state_smoothing", "0.3", units::dimensionless(),
                 "M7: largest share by which a fluid particle's 1/rho and E relax per step to their node means "
                 "behind a shock front (volume and energy kept; the same weights keep a uniform pressure); 0: off",
                 "[0, 1]"),
@@ -97,7 +97,7 @@ const BlockSpec& numerics() {
                 "where the front switch is on (energy kept; an artificial heat flux through the shock that "
                 "spreads the wall heating of Noh's problem); 0: off",
                 "[0, 1]"),
-       quantity("split_volume", "0", units::dimensionless(),
+       quantity("split_volume", "1", units::dimensionless(),
                 "near-vacuum continuity: a fluid particle whose volume exceeds this many cells splits into four "
                 "that fill its domain (mass, momentum and energy kept); 0: off",
                 ">= 0"),

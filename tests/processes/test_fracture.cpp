@@ -91,7 +91,8 @@ TEST(Fracture, OnlyAScenesWithAFractureModelHaveItsStagesAndFields) {
   Simulation plain(plain_scene);
   EXPECT_EQ(index_of(plain.plan, "fracture_test"), plain.plan.size());
   EXPECT_EQ(index_of(plain.plan, "fracture_release"), plain.plan.size());
-  EXPECT_TRUE(plain.particles.process_fields.empty());
+  EXPECT_EQ(plain.particles.process_fields.count("damage"), 0u);  // a fluid: the gas defaults' shock_wake only
+  EXPECT_EQ(plain.particles.process_fields.count("solid_volume"), 0u);
   EXPECT_TRUE(plain.ledger.has("fracture_failures"));  // every run has the columns (zero)
 
   const auto scene = testing::scene_from_text(spall_box());

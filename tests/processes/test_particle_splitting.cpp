@@ -54,8 +54,11 @@ TEST(ParticleSplitting, ChildrenKeepMassMomentumEnergyAndDensity) {
   }
 }
 
-TEST(ParticleSplitting, OffByDefaultAndQuietBelowTheThreshold) {
-  const auto plain = testing::scene_from_text(moving_box("planar"));
+TEST(ParticleSplitting, OnByDefaultForAFluidAndQuietBelowTheThreshold) {
+  const auto fluid = testing::scene_from_text(moving_box("planar"));
+  const Simulation on(fluid);
+  EXPECT_EQ(std::count(on.process_names.begin(), on.process_names.end(), "particle_splitting"), 1);
+  const auto plain = testing::scene_from_text(moving_box("planar"), {"numerics.split_volume=0"});
   Simulation a(plain);
   EXPECT_EQ(std::count(a.process_names.begin(), a.process_names.end(), "particle_splitting"), 0);
   // A gas sloshing in a closed box never expands to a cell per particle (a free surface would:

@@ -73,7 +73,9 @@ std::string short_box() {
 
 TEST(ProcessInterface, ATestOnlyProcessAddsAFieldAStageAndALedgerTerm) {
   const auto registry = with_tracer();
-  const auto scene = testing::scene_from_text(short_box(), {"run.instability_check=false", "run.volume_check=false"});
+  const auto scene = testing::scene_from_text(
+      short_box(), {"run.instability_check=false", "run.volume_check=false", "numerics.state_smoothing=0",
+                    "numerics.noise_smoothing=0", "numerics.split_volume=0"});
   Simulation sim(scene, registry);
   ASSERT_EQ(sim.process_names, std::vector<std::string>{"tracer"});
   const auto at =

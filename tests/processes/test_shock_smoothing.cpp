@@ -17,7 +17,8 @@ namespace {
 Simulation shocked_box(const std::string& geometry) {
   static std::vector<scene::Scene> scenes;  // a Simulation keeps a pointer to its scene
   scenes.push_back(testing::scene_from_text(testing::colliding_box_scene(geometry),
-                                            {"numerics.flip_in_shocks=0.5", "numerics.state_smoothing=0.5"}));
+                                            {"numerics.flip_in_shocks=0.5", "numerics.state_smoothing=0.5",
+                                             "numerics.noise_smoothing=0", "numerics.split_volume=0"}));
   Simulation sim(scenes.back());
   seed_particles(sim);
   testing::advance(sim, 60);

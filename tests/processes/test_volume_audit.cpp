@@ -2,6 +2,7 @@
 // numerical failure (exit 3) once the volumes inside the material inflate beyond the tolerance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "core/errors.hpp"
@@ -53,7 +54,8 @@ TEST(VolumeAudit, ToleranceAndSwitchAreTheScenes) {
   for (auto& v : sim.particles.volume) v *= 1.6;
   EXPECT_NO_THROW(testing::advance(sim, 1));  // within a factor 2
   const auto off = testing::scene_from_text(gas_box(), {"run.volume_check=false", "run.instability_check=false"});
-  EXPECT_TRUE(Simulation(off).processes.empty());
+  const auto names = Simulation(off).process_names;
+  EXPECT_EQ(std::find(names.begin(), names.end(), "volume_audit"), names.end());
 }
 
 }  // namespace

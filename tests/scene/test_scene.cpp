@@ -141,29 +141,42 @@ TEST(SceneErrors, RelationsBetweenKeysAreStillChecked) {
 }
 
 TEST(StepPlan, GasSceneHasNoStrengthStageAndOutflowOnlyWhenNeeded) {
+  // The gas defaults: M7's state smoothing and quiet FLIP behind the shock switch, particle
+  // splitting, the two audits.
   const auto s = testing::scene_from_text(kMinimal);
   Simulation sim(s);
   std::vector<std::string> names;
   for (const auto& st : sim.plan) names.push_back(st.name);
-  const std::vector<std::string> expected{
+  const std::vector<std::string> expected{"locate_particles",
+                                          "project_to_grid",
+                                          "pressure_at_n",
+                                          "predict_density_energy",
+                                          "pressure_at_half_step",
+                                          "node_forces",
+                                          "advance_nodes",
+                                          "audit_work_start",
+                                          "update_particles",
+                                          "detect_shocks",
+                                          "smooth_velocity_in_shocks",
+                                          "smooth_state_in_shocks",
+                                          "audit_work_mid",
+                                          "equation_of_state",
+                                          "audit_work_end",
+                                          "split_particles",
+                                          "audit_volume",
+                                          "choose_time_step"};
+  EXPECT_EQ(names, expected);
+  // Each of them leaves the plan when switched off.
+  const auto plain_scene = testing::scene_from_text(
+      kMinimal, {"numerics.state_smoothing=0", "numerics.noise_smoothing=0", "numerics.split_volume=0"});
+  Simulation plain(plain_scene);
+  names.clear();
+  for (const auto& st : plain.plan) names.push_back(st.name);
+  const std::vector<std::string> without_options{
       "locate_particles",  "project_to_grid", "pressure_at_n",    "predict_density_energy", "pressure_at_half_step",
       "node_forces",       "advance_nodes",   "audit_work_start", "update_particles",       "audit_work_mid",
       "equation_of_state", "audit_work_end",  "audit_volume",     "choose_time_step"};
-  EXPECT_EQ(names, expected);
-  // The shock switch and the smoothings join the plan only when asked for; the audit only with a fluid.
-  const auto smoothed_scene =
-      testing::scene_from_text(kMinimal, {"numerics.flip_in_shocks=0.9", "numerics.state_smoothing=0.3"});
-  Simulation smoothed(smoothed_scene);
-  names.clear();
-  for (const auto& st : smoothed.plan) names.push_back(st.name);
-  const std::vector<std::string> with_smoothing{
-      "locate_particles",       "project_to_grid",           "pressure_at_n",
-      "predict_density_energy", "pressure_at_half_step",     "node_forces",
-      "advance_nodes",          "audit_work_start",          "update_particles",
-      "detect_shocks",          "smooth_velocity_in_shocks", "smooth_state_in_shocks",
-      "audit_work_mid",         "equation_of_state",         "audit_work_end",
-      "audit_volume",           "choose_time_step"};
-  EXPECT_EQ(names, with_smoothing);
+  EXPECT_EQ(names, without_options);
   const auto unchecked = testing::scene_from_text(kMinimal, {"run.instability_check=false"});
   EXPECT_EQ(Simulation(unchecked).plan.size(), expected.size() - 3);
   const auto no_volume_check = testing::scene_from_text(kMinimal, {"run.volume_check=false"});

@@ -42,9 +42,11 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   // The run must have done something: kinetic energy exchanged with internal energy.
   EXPECT_GT(std::abs(end.kinetic_energy - start.kinetic_energy), 1e-3 * start.total_energy());
   // Every particle keeps its mass exactly; the total's last bit depends on the summation order,
-  // which numerics.sort_interval changes.
-  EXPECT_EQ(mass_by_id(sim.particles), start_mass_by_id);
-  if (scene.numerics.integer("sort_interval") == 0) EXPECT_EQ(end.mass, start.mass);
+  // which numerics.sort_interval changes, and on particle splitting (numerics.split_volume: the
+  // gas behind the disc expands past a cell per particle), whose children share the mass.
+  const bool split = sim.ledger["split_particles"] > 0.0;
+  if (!split) EXPECT_EQ(mass_by_id(sim.particles), start_mass_by_id);
+  if (scene.numerics.integer("sort_interval") == 0 && !split) EXPECT_EQ(end.mass, start.mass);
   else  // each order's sum is within (n - 1) u sum of the exact one (u = eps / 2): two orders within 2 (n - 1) u sum
     EXPECT_NEAR(end.mass, start.mass,
                 static_cast<double>(sim.particles.size() - 1) * std::numeric_limits<double>::epsilon() * start.mass);

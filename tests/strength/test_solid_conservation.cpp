@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/diagnostics.hpp"
 #include "support/scene_fixture.hpp"
@@ -109,7 +110,10 @@ TEST_P(SolidBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   EXPECT_GT(steel_eps, 0.01);
   EXPECT_GT(copper_eps, 0.01);
 
-  EXPECT_EQ(end.mass, start.mass);
+  if (sim.ledger["split_particles"] == 0.0) EXPECT_EQ(end.mass, start.mass);
+  else  // the gas region's split children share their parents' mass: the sum's last bits move
+    EXPECT_NEAR(end.mass, start.mass,
+                static_cast<double>(ps.size() - 1) * std::numeric_limits<double>::epsilon() * start.mass);
   const double drift = std::abs(testing::balance_now(sim, base).energy_imbalance) / start.total_energy();
   EXPECT_LE(drift, 1e-12);
   std::cout << "[ measured ] " << v.geometry << (v.gas ? " +gas" : "") << ": energy drift " << drift << ", floors "

@@ -97,8 +97,8 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       // Departures below kRoundOffShare of the particle's speed are round-off: in a cold gas (c = 0)
       // they would otherwise switch the smoothing fully on at random particles.
       const double speed = std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p];
-      noisy[p] = std::min(1.0, std::hypot(out_x, out_y) /
-                                   (level * ps.sound_speed[p] + kRoundOffShare * speed + 1e-300));
+      noisy[p] =
+          std::min(1.0, std::hypot(out_x, out_y) / (level * ps.sound_speed[p] + kRoundOffShare * speed + 1e-300));
     }
     std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
     scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,

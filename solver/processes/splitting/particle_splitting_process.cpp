@@ -116,8 +116,8 @@ class ParticleSplittingProcess final : public Process {
 ProcessSpec particle_splitting_process() {
   return {"particle_splitting",
           "numerics.split_volume > 0: fluid particles grown past that many cells split into four",
-          {{"split_particles", "1", "particles split into four (near-vacuum continuity; each adds three)",
-            Budget::None, 0, true, "particle_splitting"}},
+          {{"split_particles", "1", "particles split into four (near-vacuum continuity; each adds three)", Budget::None,
+            0, true, "particle_splitting"}},
           [](const scene::Scene& s) {
             if (!(s.numerics.real("split_volume") > 0.0)) return false;
             for (const auto& m : s.material_models)
