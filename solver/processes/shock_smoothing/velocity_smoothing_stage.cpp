@@ -39,6 +39,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   Grid& g = sim.grid;
   const double beta_max = 1.0 - sim.settings.flip_in_shocks;
   const std::vector<double>& wake = *sw.wake;
+  const std::vector<double>& front = *sw.front;
   // Node sums over the fluid particles of m v (into delta_x/y, free after update_particles), of
   // m * switch and of m (into force_x/y, likewise free). Solids do not take part: a solid's
   // velocity field carries its elastic waves and its impact (smoothing it in the EFP's
@@ -97,8 +98,11 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       // Departures below kRoundOffShare of the particle's speed are round-off: in a cold gas (c = 0)
       // they would otherwise switch the smoothing fully on at random particles.
       const double speed = std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p];
-      noisy[p] =
-          std::min(1.0, std::hypot(out_x, out_y) / (level * ps.sound_speed[p] + kRoundOffShare * speed + 1e-300));
+      // Not in the front, which is the shock switch's: there particles overshoot their nodes by
+      // the physics of the jump, and smoothing them grew a transverse mode out of round-off
+      // (Toro 3 at 400 cells: |v_y| 0.16, against 1e-11 without the front).
+      noisy[p] = (1.0 - front[p]) * std::min(1.0, std::hypot(out_x, out_y) /
+                                                      (level * ps.sound_speed[p] + kRoundOffShare * speed + 1e-300));
     }
     std::vector<double>& m_noise = g.half_x;  // v^{n+1/2} is not read after update_particles
     scatter_to_nodes<1>(ps.size(), g, {m_noise.data()}, sim.scatter_buffer,
