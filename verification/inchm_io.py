@@ -107,6 +107,21 @@ def run_inchm(scene: PathLike, out_dir: PathLike,
     return proc
 
 
+def mass_bound(summary: Mapping[str, Any]) -> float:
+    """What a run's relative mass error may be: 0 with constant particle masses; once particles
+    have split (numerics.split_volume) the children share their parents' masses and the sum's
+    order changes, so its last bits move: (n - 1) eps for n particles."""
+    if summary.get("ledger", {}).get("split_particles", 0) > 0:
+        return (summary["particles"] - 1) * float(np.finfo(float).eps)
+    return 0.0
+
+
+def mass_constant(hist: Mapping[str, np.ndarray], summary: Mapping[str, Any]) -> bool:
+    """history.csv's mass column constant: exactly, or within mass_bound once particles split."""
+    mass = np.asarray(hist["mass"])
+    return bool(np.all(np.abs(mass - mass[0]) <= mass_bound(summary) * abs(mass[0])))
+
+
 def read_summary(out: PathLike) -> Dict[str, Any]:
     """summary.json of an output folder, as a dict."""
     return inchm_results.Run(out).summary()

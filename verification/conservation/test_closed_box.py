@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from verification import runs
+from verification.inchm_io import mass_bound, mass_constant
 from verification.inchm_io import read_history, read_summary
 from verification.vv import record
 
@@ -44,10 +45,13 @@ def test_ran_about_1000_steps(name):
 @pytest.mark.parametrize("name", VARIANTS)
 def test_mass_exact(name):
     run, summary, hist = _load(name)
-    assert CASE.gate(f"{name}: mass error", abs(summary["mass_error_rel"]), "<=", 0.0,
-                     "mass exact (constant particle masses)")
-    assert np.all(hist["mass"] == hist["mass"][0])
-    assert np.all(hist["particles"] == hist["particles"][0])
+    assert CASE.gate(f"{name}: mass error", abs(summary["mass_error_rel"]), "<=", mass_bound(summary),
+                     "mass exact (constant particle masses; split children share theirs: round-off)")
+    assert mass_constant(hist, summary)
+    # the particle count changes only by splitting: each split adds three
+    split = summary["ledger"].get("split_particles", 0)
+    assert hist["particles"][-1] == hist["particles"][0] + 3 * split
+    assert np.all(np.diff(hist["particles"]) >= 0)
 
 
 @pytest.mark.parametrize("name", VARIANTS)

@@ -26,7 +26,11 @@ def _scene(tmp_path, base, events, name="scene.toml"):
 def test_set_cfl_halves_the_time_step_from_the_next_step(tmp_path):
     scene = _scene(tmp_path, SOD, '[[events]]\ntime = 0.1\naction = "set"\nkey = "run.cfl"\nvalue = 0.2\n')
     out = tmp_path / "out"
-    proc = run_inchm(scene, out, sets=["output.history_interval=1"], timeout=60)
+    # The smoothings relax a share per step, so a halved step smooths twice as fast in time and
+    # the shock's viscous signal speed drops: with them on, the ratio is 0.519. This test is about
+    # the event, so they are off.
+    proc = run_inchm(scene, out, sets=["output.history_interval=1", "numerics.state_smoothing=0",
+                                       "numerics.noise_smoothing=0"], timeout=60)
     assert proc.returncode == 0, proc.stderr
     h = read_history(out)
     t, dt = np.asarray(h["time"]), np.asarray(h["dt"])

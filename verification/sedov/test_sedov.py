@@ -14,6 +14,7 @@ import pytest
 from verification import runs
 from verification.analysis import binned_median, outer_crossing, polar, sector_shock_radii
 from verification.exact.sedov import Sedov
+from verification.inchm_io import mass_bound, mass_constant
 from verification.inchm_io import last_snapshot, read_history, read_summary
 from verification.noh.measure import l1_cells
 from verification.vv import record
@@ -222,20 +223,24 @@ def test_undisturbed_ahead_spherical():
     assert m["ahead_max_speed"] <= AHEAD_TOL and m["ahead_max_density_off"] <= AHEAD_TOL
 
 
-@pytest.mark.parametrize("geometry", GEOMETRIES)
-@pytest.mark.xfail(reason="known solver issue: the particle volumes in the hot, near-empty "
-                   "core grow without bound (1e23 at t = 0.5 cylindrical), so rho and p there "
-                   "fall to ~0 (exact p = 0.157 cylindrical, 0.119 spherical)", strict=False)
+@pytest.mark.parametrize("geometry", [
+    "cylindrical",
+    pytest.param("spherical", marks=pytest.mark.xfail(
+        reason="spherical at h = 0.02: core pressure -31 % against the 30 % bound (-37 % before "
+               "the gas defaults of issue 18); the cylindrical core is within it", strict=False))])
 def test_central_pressure(geometry):
     """Median pressure over 0.1 R < r < 0.4 R within 30 % of the exact central plateau
-    (p varies by 0.1 % there). Measured: cylindrical 5.5e-4 vs 0.157 (-99.6 %);
-    spherical h = 0.02 0.075 vs 0.119 (-37 %): NOT met (see README.md)."""
+    (p varies by 0.1 % there). Before the gas defaults of issue 18 the core particles' volumes
+    grew without bound (1e27 cells at t = 0.5 cylindrical) and the pressure fell to 5.5e-4 vs
+    0.157 (-99.6 %; spherical h = 0.02: 0.075 vs 0.119, -37 %); particle splitting with quiet
+    FLIP keeps the core filled (README.md)."""
     run, snap, exact, m = _measure(geometry, BASE_CELL[geometry])
     CASE.metric(f"{geometry}_core_pressure_rel", m["core_pressure"] / m["core_pressure_exact"]
-                - 1.0, doc="median core pressure / exact - 1 (xfail: the core issue)")
+                - 1.0, doc="median core pressure / exact - 1")
     print(f"sedov {geometry}: core pressure {m['core_pressure']:.3e} "
           f"(exact {m['core_pressure_exact']:.4f}), max particle volume {m['max_volume']:.2e}")
-    assert m["core_pressure"] == pytest.approx(m["core_pressure_exact"], rel=0.3)
+    assert CASE.gate(f"{geometry} core pressure / exact - 1", abs(m["core_pressure"] / m["core_pressure_exact"] - 1),
+                     "<=", 0.3, "the near-vacuum core keeps its pressure")
 
 
 def test_profiles():
@@ -405,8 +410,8 @@ def test_conservation(geometry, h):
     ok = CASE.gate(f"{name} deposited energy / share of E0",
                    abs(summary["ledger"]["initial_total_energy"] / e0 - 1.0), "<=", 1e-12,
                    "scene set-up: the deposit holds the domain's share of E0")
-    ok &= CASE.gate(f"{name} mass error", abs(summary["mass_error_rel"]), "<=", 0.0,
-                   "particles carry fixed mass: exact")
+    ok &= CASE.gate(f"{name} mass error", abs(summary["mass_error_rel"]), "<=", mass_bound(summary),
+                   "particles carry fixed mass (split children share theirs: round-off)")
     ok &= CASE.gate(f"{name} outflow mass", summary["ledger"]["outflow_mass"], "<=", 0.0,
                     "closed box")
     ok &= CASE.gate(f"{name} wall work / E", abs(summary["ledger"]["boundary_work"]) / e0,

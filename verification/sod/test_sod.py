@@ -8,6 +8,7 @@ from verification import runs
 from verification.analysis import (l1_error, match_by_initial_position,
                                    max_relative_difference)
 from verification.exact.riemann import RiemannProblem
+from verification.inchm_io import mass_bound, mass_constant
 from verification.inchm_io import (read_history, read_snapshot, read_summary,
                                    snapshot_files)
 from verification.vv import record
@@ -191,11 +192,11 @@ def test_density_and_pressure_keep_falling_to_2048_full():
     assert all(np.log2(errs[f][k - 1] / errs[f][k]) >= CONVERGES for f in FLOOR_FIELDS)
 
 
-@pytest.mark.xfail(reason="aim L1(density) <= 2x Athena++ (7.9e-3) not met "
-                   "yet: FLIP noise gives ~9.2e-3", strict=False)
 def test_l1_density_aim_two_times_athena():
+    """L1(density) <= 2x Athena++ (7.9e-3) at 128 cells. Pure FLIP gave 9.2e-3; the gas defaults
+    of issue 18 (M7 state smoothing, quiet FLIP) 6.1e-3."""
     err = _l1_errors("sod_x", 0)["density"]
-    assert err <= AIM_L1_DENSITY
+    assert CASE.gate("Sod L1(density) at 128 cells", err, "<=", AIM_L1_DENSITY, "2x Athena++ (aim)")
 
 
 def test_xy_symmetry():
@@ -239,9 +240,9 @@ def test_conservation(name):
     summary = read_summary(run.out)
     hist = read_history(run.out)
     assert summary["status"] == "ok"
-    assert CASE.gate(f"{name} mass error", abs(summary["mass_error_rel"]), "<=", 0.0,
-                     "particles carry fixed mass: exact")
-    assert np.all(hist["mass"] == hist["mass"][0])
+    assert CASE.gate(f"{name} mass error", abs(summary["mass_error_rel"]), "<=", mass_bound(summary),
+                     "particles carry fixed mass (split children share theirs: round-off)")
+    assert mass_constant(hist, summary)
     assert CASE.gate(f"{name} energy error", abs(summary["energy_error_rel"]), "<=", 1e-12,
                      "closed tube: total energy to round-off")
     drift = CASE.drift_from_history(run)

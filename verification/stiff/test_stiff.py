@@ -12,6 +12,7 @@ import pytest
 from verification import runs
 from verification.exact.noh import Noh
 from verification.exact.riemann import leblanc
+from verification.inchm_io import mass_bound, mass_constant
 from verification.inchm_io import (last_snapshot, read_history, read_snapshot,
                                    read_summary, snapshot_files)
 from verification.stiff import cfl_sweep as cs
@@ -113,9 +114,9 @@ def _robust(run, label, open_problem=False, floors_expected=False):
                         "mass + outflow mass = initial mass (round-off)")
         limit = 1e-10
     else:
-        ok &= CASE.gate(f"{label} mass error", abs(s["mass_error_rel"]), "<=", 0.0,
-                        "closed: particles carry fixed mass, exact")
-        ok &= bool(np.all(hist["mass"] == hist["mass"][0]))
+        ok &= CASE.gate(f"{label} mass error", abs(s["mass_error_rel"]), "<=", mass_bound(s),
+                        "closed: particles carry fixed mass (split children share theirs: round-off)")
+        ok &= mass_constant(hist, s)
         limit = 1e-12
     ok &= CASE.gate(f"{label} energy balance", abs(s["energy_error_rel"]), "<=", limit,
                     "total energy with the ledger (floors included) to round-off")
@@ -321,19 +322,15 @@ def test_heavy_light_interface_moving():
     _heavy_light("contact_moving", 0.1, (0.25, 1.0))
 
 
-NOISE_REASON = (
-    "pure FLIP (numerics.flip = 1, the default) lets particle noise grow: a uniform gas at "
-    "rest in a closed 16x16-cell box with a 5 % perturbed layout (verification/stiff/"
-    "noisy_box.toml, 1 s) reaches rms |u| / c = 0.015 at t = 0.5, 0.029 at 1, 0.100 at 2, "
-    "0.47 at 4 (max |u| 1.4 c, density 0.009 .. 5.4), exit 0, no floor, energy conserved to "
-    "3e-15: the kinetic energy comes out of the internal energy. 20 % perturbation: 0.12, "
-    "0.24, 0.45, 0.67. The same at CFL 0.1 (0.53 at t = 4), with pressure at n (0.48), "
-    "without viscosity (0.50); numerics.flip = 0.95 keeps it at 0.006 .. 0.008")
-
-
-@pytest.mark.xfail(strict=True, reason=NOISE_REASON)
+# A uniform gas at rest in a closed 16x16-cell box with a 5 % perturbed layout
+# (verification/stiff/noisy_box.toml). Pure FLIP (numerics.noise_smoothing = 0) lets the noise
+# grow: rms |u| / c = 0.015 at t = 0.5, 0.029 at 1, 0.100 at 2, 0.47 at 4 (max |u| 1.4 c, density
+# 0.009 .. 5.4), energy conserved to 3e-15 (the kinetic energy comes out of the internal
+# energy); the volume audit stops it at t = 3.5. Quiet FLIP, a gas default since issue 18, holds
+# it at 0.0087, 0.0073, 0.0082, 0.0069 at t = 0.5, 1, 2, 4 (about 1900 steps).
 def test_perturbed_layout_noise_does_not_grow():
-    """Noise from a perturbed layout must not grow: rms |u| at t = 4 <= 2x that at 0.5."""
+    """A gas at rest on a perturbed layout stays at rest: rms |u| / c at t = 4 <= 0.05 (the
+    issue's aim) and <= 2x that at 0.5."""
     run = runs.get("noisy_box").check_ok()
     rms = {}
     for f in snapshot_files(run.out):
@@ -344,7 +341,10 @@ def test_perturbed_layout_noise_does_not_grow():
     CASE.metric("noisy_box_rms_u_over_c_t4", rms[4.0], doc="rms |u| / c at t = 4")
     CASE.metric("noisy_box_growth_t0.5_to_t4", rms[4.0] / rms[0.5],
                 doc="growth of the rms particle velocity from t = 0.5 to 4")
-    assert rms[4.0] <= 2.0 * rms[0.5]
+    ok = CASE.gate("noisy box rms |u| / c at t = 4", rms[4.0], "<=", 0.05,
+                   "a gas at rest stays at rest (issue 18's aim)")
+    ok &= CASE.gate("noisy box growth t = 0.5 -> 4", rms[4.0] / rms[0.5], "<=", 2.0, "noise does not grow")
+    assert ok
 
 
 # --- CFL sweep ----------------------------------------------------------------------------

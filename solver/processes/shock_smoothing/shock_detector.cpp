@@ -13,14 +13,21 @@
 
 namespace inchm {
 namespace {
-/// Velocity jumps across a cell below this share of the particle's speed (flow and sound) are
-/// round-off, not a shock. Without the floor, a cold gas (P = 0, Noh's inflow) counted every
-/// particle whose divergence came out negative by round-off as a full front: the switch flickered
-/// between 0 and 1 from particle to particle, and the smoothings it drives turned that into
+/// Velocity jumps across a cell below this share of the speed (the particle's flow and sound
+/// speed, or the flow's fastest signal speed, whichever is larger) are round-off, not a shock. Without the floor, a
+/// cold gas (P = 0, Noh's inflow) counted every particle whose divergence came out negative by round-off as a full
+/// front: the switch flickered between 0 and 1 from particle to particle, and the smoothings it drives turned that into
 /// row-to-row differences of 1e-11 within five steps (a planar 1D run then grew transverse
-/// velocity to 1e-6).
+/// velocity to 1e-6). The flow's scale matters ahead of a blast in a cold gas at rest (c = v = 0),
+/// where the particle's own speed sets no floor (Sedov: |rho - 1| 3e-8 eight cells ahead).
 constexpr double kRoundOffJump = 1e-6;
 }  // namespace
+
+double flow_speed_scale(const Simulation& sim) {
+  // dt_stable = cfl h / (the fastest signal speed), unless max_dt or the volume bound cut it
+  // shorter: then this is below the fastest speed, still the flow's scale.
+  return sim.dt_stable > 0.0 ? sim.settings.cfl * sim.grid.h() / sim.dt_stable : 0.0;
+}
 
 void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
   auto& ps = sim.particles;
@@ -28,13 +35,13 @@ void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
   std::vector<double>& wake = *sw.wake;
   const double share_full = sim.settings.shock_share;
   const double decay = std::exp(-1.0 / sim.settings.shock_wake_steps);
+  const double flow_speed = flow_speed_scale(sim);
   const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
     const double q = ps.visc_q[p];
-    const double c = ps.sound_speed[p];
-    const double noise =
-        ps.density[p] * kRoundOffJump * kRoundOffJump * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p] + c * c);
+    const double speed = std::max(std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p], flow_speed);
+    const double noise = ps.density[p] * kRoundOffJump * kRoundOffJump * speed * speed;
     const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + noise + 1e-300) : 0.0;
     front[p] = std::min(1.0, share / share_full);
     wake[p] = std::max(front[p], wake[p] * decay);

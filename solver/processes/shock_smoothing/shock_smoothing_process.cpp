@@ -36,27 +36,29 @@ class ShockSmoothingProcess final : public Process {
     out.push_back({{"detect_shocks",
                     "shock switch: front (q / (P + q) over shock_share) and its wake (decays over shock_wake_steps)",
                     [this](Simulation& s) { detect_shocks(s, switch_); },
-                    {{"particles.visc_q", "particles.pressure", "particles.shock_wake"},
-                     {"particles.shock_wake"},
-                     {"particles.energy_work"}}},  // the front switch, read by the smoothings below
+                    {{"particles.visc_q", "particles.pressure", "particles.shock_wake", "particles.density",
+                      "particles.velocity", sound, "dt_stable"},
+                     {"particles.shock_wake", "particles.energy_work"},  // energy_work: the front switch
+                     {}}},
                    {W::After, {"contact_heating", "update_particles"}}});
     if (velocity_)
-      out.push_back(
-          {{"smooth_velocity_in_shocks",
-            "relax particle velocities to their node means in the wake (momentum kept; heat to each "
-            "particle's own E)",
-            [this](Simulation& s) { smooth_velocity_in_shocks(s, switch_); },
-            {{"shape", "particles.shock_wake", "particles.mass", "particles.velocity", "particles.energy", sound},
-             {"particles.velocity", "particles.energy"},
-             {"grid.velocity_delta", "grid.force", "grid.half_velocity", "particles.rho_work"}}},
-           {W::After, {"detect_shocks"}}});
+      out.push_back({{"smooth_velocity_in_shocks",
+                      "relax particle velocities to their node means in the wake (momentum kept; heat to each "
+                      "particle's own E)",
+                      [this](Simulation& s) { smooth_velocity_in_shocks(s, switch_); },
+                      {{"shape", "particles.shock_wake", "particles.energy_work", "particles.mass",
+                        "particles.velocity", "particles.energy", sound, "dt_stable"},
+                       {"particles.velocity", "particles.energy"},
+                       {"grid.velocity_delta", "grid.force", "grid.half_velocity", "particles.rho_work"}}},
+                     {W::After, {"detect_shocks"}}});
     if (state_)
       out.push_back({{"smooth_state_in_shocks",
                       "relax fluid particles' 1/rho and E to their node means behind the front (volume and energy "
                       "kept)",
                       [this](Simulation& s) { smooth_state_in_shocks(s, switch_); },
-                      {{"shape", "particles.shock_wake", "particles.mass", "particles.density", "particles.energy"},
-                       {"particles.density", "particles.volume", "particles.energy"},
+                      {{"shape", "particles.shock_wake", "particles.energy_work", "particles.mass", "particles.density",
+                        "particles.energy", "particles.domain"},
+                       {"particles.density", "particles.volume", "particles.energy", "particles.domain"},
                        {"grid.velocity_delta", "grid.force", "grid.half_velocity"}}},
                      {W::Before, {"equation_of_state"}}});
     return out;

@@ -25,6 +25,10 @@ struct ShockSwitch {
   std::vector<double>* wake;
 };
 
+/// The flow's speed scale, cfl h / dt_stable [cm/us]: what round-off is measured against where a
+/// particle's own speed is zero (shock_detector.cpp).
+double flow_speed_scale(const Simulation& sim);
+
 /// Updates the switch (shock_detector.cpp).
 void detect_shocks(Simulation& sim, const ShockSwitch& sw);
 

@@ -82,6 +82,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
     // like the shock switch's, and the two node weights add (capped at 1).
     std::vector<double>& noisy = ps.rho_work;
     const double level = sim.settings.noise_level;
+    const double flow_speed = flow_speed_scale(sim);
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
@@ -97,7 +98,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       const double out_y = std::max(0.0, std::max(low_y - ps.w[p], ps.w[p] - high_y));
       // Departures below kRoundOffShare of the particle's speed are round-off: in a cold gas (c = 0)
       // they would otherwise switch the smoothing fully on at random particles.
-      const double speed = std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p];
+      const double speed = std::max(std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p], flow_speed);
       // Not in the front, which is the shock switch's: there particles overshoot their nodes by
       // the physics of the jump, and smoothing them grew a transverse mode out of round-off
       // (Toro 3 at 400 cells: |v_y| 0.16, against 1e-11 without the front).
