@@ -106,6 +106,14 @@ struct Scene {
   std::string effective_toml() const;
 };
 
+/// Whether the scene has a fluid the gas-dynamic processes act on: a material without strength
+/// and without a fracture model (the scene-level form of Simulation::is_fluid).
+inline bool has_fluid(const Scene& s) {
+  for (const auto& m : s.material_models)
+    if (!m.strength && !m.fracture) return true;
+  return false;
+}
+
 /// Read and validate a scene. Throws InputError (FILE:LINE:COL: error: ...) on anything wrong.
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides);
 

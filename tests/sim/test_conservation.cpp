@@ -45,6 +45,9 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
   // which numerics.sort_interval changes, and on particle splitting (numerics.split_volume: the
   // gas behind the disc expands past a cell per particle), whose children share the mass.
   const bool split = sim.ledger["split_particles"] > 0.0;
+  // each split adds three children (the split-off variants keep the exact per-id check)
+  EXPECT_EQ(static_cast<double>(sim.particles.size()),
+            static_cast<double>(start_mass_by_id.size()) + 3.0 * sim.ledger["split_particles"]);
   if (!split) EXPECT_EQ(mass_by_id(sim.particles), start_mass_by_id);
   if (scene.numerics.integer("sort_interval") == 0 && !split) EXPECT_EQ(end.mass, start.mass);
   else  // each order's sum is within (n - 1) u sum of the exact one (u = eps / 2): two orders within 2 (n - 1) u sum
@@ -69,7 +72,9 @@ TEST_P(ClosedBox, ConservesMassMomentumAndEnergyOver1000Steps) {
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, ClosedBox,
-    ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}}, Variant{"planar", {"numerics.flip=0.9"}},
+    ::testing::Values(Variant{"planar", {}}, Variant{"axisymmetric", {}},
+                      Variant{"planar", {"numerics.split_volume=0"}},
+                      Variant{"axisymmetric", {"numerics.split_volume=0"}}, Variant{"planar", {"numerics.flip=0.9"}},
                       Variant{"planar", {"numerics.flip=0.9", "numerics.smoothing_energy=ledger"}},
                       Variant{"planar", {"numerics.time_centred_pressure=false"}},
                       Variant{"planar", {"numerics.sort_interval=7"}},

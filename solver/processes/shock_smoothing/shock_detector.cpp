@@ -12,16 +12,6 @@
 #include "sim/simulation.hpp"
 
 namespace inchm {
-namespace {
-/// Velocity jumps across a cell below this share of the speed (the particle's flow and sound
-/// speed, or the flow's fastest signal speed, whichever is larger) are round-off, not a shock. Without the floor, a
-/// cold gas (P = 0, Noh's inflow) counted every particle whose divergence came out negative by round-off as a full
-/// front: the switch flickered between 0 and 1 from particle to particle, and the smoothings it drives turned that into
-/// row-to-row differences of 1e-11 within five steps (a planar 1D run then grew transverse
-/// velocity to 1e-6). The flow's scale matters ahead of a blast in a cold gas at rest (c = v = 0),
-/// where the particle's own speed sets no floor (Sedov: |rho - 1| 3e-8 eight cells ahead).
-constexpr double kRoundOffJump = 1e-6;
-}  // namespace
 
 double flow_speed_scale(const Simulation& sim) {
   // dt_stable = cfl h / (the fastest signal speed), unless max_dt or the volume bound cut it
@@ -40,8 +30,14 @@ void detect_shocks(Simulation& sim, const ShockSwitch& sw) {
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
     const double q = ps.visc_q[p];
-    const double speed = std::max(std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p], flow_speed);
-    const double noise = ps.density[p] * kRoundOffJump * kRoundOffJump * speed * speed;
+    // Velocity jumps across a cell below kRoundOffShare of the speed are round-off. Without the
+    // floor a cold gas (P = 0, Noh's inflow) counted every particle whose divergence came out
+    // negative by round-off as a full front: the switch flickered between 0 and 1, and the
+    // smoothings turned that into row-to-row differences of 1e-11 within five steps (a planar 1D
+    // run then grew transverse velocity to 1e-6). The flow's scale matters ahead of a blast in a
+    // cold gas at rest (c = v = 0): Sedov's |rho - 1| 3e-8 eight cells ahead with the particle's own.
+    const double speed = round_off_speed(ps.u[p], ps.w[p], ps.sound_speed[p], flow_speed);
+    const double noise = ps.density[p] * kRoundOffShare * kRoundOffShare * speed * speed;
     const double share = q > 0.0 ? q / (q + std::abs(ps.pressure[p]) + noise + 1e-300) : 0.0;
     front[p] = std::min(1.0, share / share_full);
     wake[p] = std::max(front[p], wake[p] * decay);

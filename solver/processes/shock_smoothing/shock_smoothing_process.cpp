@@ -90,11 +90,8 @@ ProcessSpec shock_smoothing_process() {
           "conservative smoothing behind a shock switch",
           {},
           [](const scene::Scene& s) {
-            // Only for a scene with a fluid the smoothings act on (no strength, no fracture model:
-            // Simulation::is_fluid); a solid scene runs without the stages.
-            bool fluid = false;
-            for (const auto& m : s.material_models) fluid = fluid || (!m.strength && !m.fracture);
-            return fluid && (velocity_on(s) || state_on(s)) &&
+            // Only for a scene with a fluid the smoothings act on; a solid scene runs without the stages.
+            return scene::has_fluid(s) && (velocity_on(s) || state_on(s)) &&
                    (s.viscosity.real("linear") > 0.0 || s.viscosity.real("quadratic") > 0.0);
           },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ShockSmoothingProcess>(sim); }};

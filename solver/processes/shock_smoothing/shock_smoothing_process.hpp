@@ -6,6 +6,8 @@
 /// contact_heating with contact): detect_shocks, then smooth_velocity_in_shocks and
 /// smooth_state_in_shocks (before the EOS).
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "processes/process.hpp"
@@ -28,6 +30,17 @@ struct ShockSwitch {
 /// The flow's speed scale, cfl h / dt_stable [cm/us]: what round-off is measured against where a
 /// particle's own speed is zero (shock_detector.cpp).
 double flow_speed_scale(const Simulation& sim);
+
+/// Departures below this share of round_off_speed are round-off, not a shock or noise: a velocity
+/// jump across a cell (the shock switch) or a particle velocity outside its nodes' range (quiet
+/// FLIP). Without the floor a cold gas (c = 0) switched both on at random particles.
+constexpr double kRoundOffShare = 1e-6;
+
+/// The speed a departure is measured against: the particle's flow and sound speed, or the flow's
+/// scale (flow_speed_scale) where that is larger [cm/us].
+inline double round_off_speed(double u, double w, double c, double flow_speed) {
+  return std::max(std::hypot(u, w) + c, flow_speed);
+}
 
 /// Updates the switch (shock_detector.cpp).
 void detect_shocks(Simulation& sim, const ShockSwitch& sw);

@@ -31,7 +31,6 @@ namespace {
 /// node in and out of the range row by row and broke a 1D flow's symmetry (planar Noh:
 /// |v_y| 1.5e-4 by t = 0.6, against 1e-14 with the threshold).
 constexpr double kRangeWeight = 1e-3;
-constexpr double kRoundOffShare = 1e-6;
 }  // namespace
 
 void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
@@ -96,9 +95,7 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       });
       const double out_x = std::max(0.0, std::max(low_x - ps.u[p], ps.u[p] - high_x));
       const double out_y = std::max(0.0, std::max(low_y - ps.w[p], ps.w[p] - high_y));
-      // Departures below kRoundOffShare of the particle's speed are round-off: in a cold gas (c = 0)
-      // they would otherwise switch the smoothing fully on at random particles.
-      const double speed = std::max(std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p], flow_speed);
+      const double speed = round_off_speed(ps.u[p], ps.w[p], ps.sound_speed[p], flow_speed);
       // Not in the front, which is the shock switch's: there particles overshoot their nodes by
       // the physics of the jump, and smoothing them grew a transverse mode out of round-off
       // (Toro 3 at 400 cells: |v_y| 0.16, against 1e-11 without the front).

@@ -118,12 +118,7 @@ ProcessSpec particle_splitting_process() {
           "numerics.split_volume > 0: fluid particles grown past that many cells split into four",
           {{"split_particles", "1", "particles split into four (near-vacuum continuity; each adds three)", Budget::None,
             0, true, "particle_splitting"}},
-          [](const scene::Scene& s) {
-            if (!(s.numerics.real("split_volume") > 0.0)) return false;
-            for (const auto& m : s.material_models)
-              if (!m.strength && !m.fracture) return true;
-            return false;
-          },
+          [](const scene::Scene& s) { return s.numerics.real("split_volume") > 0.0 && scene::has_fluid(s); },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ParticleSplittingProcess>(sim); }};
 }
 

@@ -136,12 +136,8 @@ ProcessSpec stability_audit_process() {
             "the fluid's heat taken in, dU + sum (P^n + P^{n+1}) dV / 2 per step (>= 0 by the second law; the "
             "instability audit)",
             Budget::None, 0, false, "stability_audit"}},
-          [](const scene::Scene& s) {
-            if (!s.run.flag("instability_check")) return false;
-            for (const auto& m : s.material_models)
-              if (!m.strength && !m.fracture) return true;  // a scene without such a fluid runs without it
-            return false;
-          },
+          // a scene without such a fluid runs without it
+          [](const scene::Scene& s) { return s.run.flag("instability_check") && scene::has_fluid(s); },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<StabilityAuditProcess>(sim); }};
 }
 

@@ -107,15 +107,14 @@ class VolumeAuditProcess final : public Process {
         if (fill > worst_fill_) worst_fill_ = fill, worst_i_ = i, worst_j_ = j;
       }
     if (interior_.empty()) return 0.0;
-    order_.assign(interior_.begin(), interior_.end());
-    const auto mid = order_.begin() + static_cast<std::ptrdiff_t>(order_.size() / 2);
-    std::nth_element(order_.begin(), mid, order_.end());
+    const auto mid = interior_.begin() + static_cast<std::ptrdiff_t>(interior_.size() / 2);
+    std::nth_element(interior_.begin(), mid, interior_.end());
     return *mid;
   }
 
   double tolerance_;
   long long interval_;
-  std::vector<double> volume_, interior_, order_;  // kept from check to check: no allocation once sized
+  std::vector<double> volume_, interior_;  // kept from check to check: no allocation once sized
   std::vector<int> count_;
   double worst_fill_ = 0.0;
   int worst_i_ = 0, worst_j_ = 0;
