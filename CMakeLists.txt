@@ -37,6 +37,8 @@ add_compile_options(-ffp-contract=off)
 #                        tests/fuzz (scripts/fuzz)
 option(INCHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INCHM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+# Distributed memory with MPI (docs/mpi.md; scripts/test builds it in build-mpi/).
+option(INCHM_MPI "Build with MPI domain decomposition (OpenMPI)" OFF)
 if(INCHM_SANITIZE OR INCHM_FUZZ)
   set(INCHM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${INCHM_SANITIZERS} -g)

@@ -13,3 +13,11 @@ add_dependencies(inchm_core inchm_revision)
 
 add_executable(inchm app/main.cpp)
 target_link_libraries(inchm PRIVATE inchm_core)
+
+# Distributed memory (docs/mpi.md): -DINCHM_MPI=ON builds the same solver against OpenMPI;
+# `mpirun -np R build-mpi/bin/inchm run SCENE`. Off by default: the serial build links no MPI.
+if(INCHM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(inchm_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(inchm_core PUBLIC INCHM_HAVE_MPI)
+endif()

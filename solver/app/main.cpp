@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/communicator.hpp"
 #include "core/errors.hpp"
 #include "core/fpe.hpp"
 #include "inchm_revision.hpp"
@@ -95,9 +96,21 @@ int main(int argc, char** argv) {
     return inchm::kExitOk;
   }
   if (argc >= 2 && std::string(argv[1]) == "--version") {
-    std::cout << "inchm " << INCHM_VERSION << " (" << INCHM_GIT_REVISION << ")\n";
+    std::cout << "inchm " << INCHM_VERSION << " (" << INCHM_GIT_REVISION << ")"
+              << (inchm::built_with_mpi() ? " with MPI" : "") << "\n";
     return inchm::kExitOk;
   }
+  // An INCHM_MPI build under mpirun: every rank runs the same command; the root speaks. Every
+  // rank reads the same scene and command line, so bad input fails on all of them alike.
+  inchm::MpiSession mpi(argc, argv);
+  const inchm::Communicator comm = mpi.communicator();
+  const bool root = comm.is_root();
+  // A failure on one rank alone (out of memory, an unexpected error) would leave the others
+  // waiting in a collective: it stops them all.
+  auto alone = [&](int code) {
+    if (comm.distributed()) inchm::MpiSession::abort_all(code);
+    return code;
+  };
   try {
     // INCHM_SIMD=auto|avx3|avx2|sse4|ssse3|scalar|baseline: the best SIMD target the kernels may
     // use (default auto: the best this machine has); every target gives the same bits.
@@ -115,7 +128,8 @@ int main(int argc, char** argv) {
       return inchm::kExitOk;
     }
     const inchm::scene::Scene scene = inchm::scene::load_scene(c.scene, c.overrides);
-    for (const auto& w : scene.warnings) std::cerr << w.text() << "\n";
+    if (root)
+      for (const auto& w : scene.warnings) std::cerr << w.text() << "\n";
     if (c.command == "check") {
       inchm::Simulation sim(scene);
       inchm::seed_particles(sim);
@@ -132,21 +146,23 @@ int main(int argc, char** argv) {
       }
       return inchm::kExitOk;
     }
-    return inchm::run_scene(scene, c.run);
+    auto options = c.run;
+    options.comm = comm;
+    return inchm::run_scene(scene, options);
   } catch (const inchm::InputError& e) {
-    std::cerr << e.what() << "\n";
+    if (root) std::cerr << e.what() << "\n";
     return inchm::kExitBadInput;
   } catch (const inchm::NumericalFailure& e) {
-    std::cerr << "error: numerical failure: " << e.what() << "\n";
+    if (root) std::cerr << "error: numerical failure: " << e.what() << "\n";
     return inchm::kExitNumericalFailure;
   } catch (const std::bad_alloc&) {
     // The grid is checked against the memory available when the scene is read; what is left
     // (particles, output buffers) ends here, still as bad input: the scene asks for too much.
     std::cerr << "error: out of memory: the scene needs more memory than this machine could give (use a larger "
                  "grid.cell, fewer particles per cell or a smaller domain)\n";
-    return inchm::kExitBadInput;
+    return alone(inchm::kExitBadInput);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return alone(1);
   }
 }

@@ -28,6 +28,8 @@
 #include <span>
 #include <vector>
 
+#include "core/communicator.hpp"
+
 namespace inchm {
 
 /// Node indices [begin, end).
@@ -67,6 +69,12 @@ class Grid {
   void set_active(std::span<const NodeRange> ranges);
   /// The most velocity fields a grid may have (the separation's max_fields limit).
   static constexpr int kMaxFields = 64;
+  /// The ranks whose particles share this grid (core/communicator.hpp). A distributed run
+  /// keeps the whole grid on every rank and sums the node values of every particle-to-node
+  /// scatter over the ranks (stages/parallel.hpp), so node-only work sees the same nodes as a
+  /// serial run; a grid of one rank (the default) does nothing more.
+  const Communicator& communicator() const { return comm_; }
+  void set_communicator(const Communicator& comm) { comm_ = comm; }
 
   /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
   std::size_t index(int i, int j) const {
@@ -109,6 +117,7 @@ class Grid {
   int cells_x_ = 0, cells_y_ = 0;
   int fields_ = 1;
   std::vector<NodeRange> active_;  ///< initially the whole array
+  Communicator comm_;
 };
 
 }  // namespace inchm

@@ -39,6 +39,10 @@ const BlockSpec& run() {
                 "the run stops",
                 "> 0"),
        integer("volume_check_interval", "10", "steps between volume audits", ">= 1"),
+       integer("balance_interval", "50",
+               "MPI runs: steps between moves of the block boundaries that even out the particle count per rank "
+               "(docs/mpi.md); particles move to their block's rank every step",
+               ">= 1"),
        quantity("step_budget", "1e9", units::dimensionless(),
                 "the run fails (exit 3) when the steps still needed at the current dt, (end_time - t) / dt, exceed "
                 "this many (a time step collapsed from the first step on, e.g. by an absurd speed)",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <span>
 
 namespace inchm {
 
@@ -51,6 +52,28 @@ std::vector<ConservedSums> conserved_sums(const ParticleStore& ps, int materials
       s.particles += a.particles;
     }
   return total;
+}
+
+void sum_over_ranks(std::vector<ConservedSums>& sums, const Communicator& comm) {
+  if (!comm.distributed()) return;
+  std::vector<double> added, lowest, highest;
+  for (const auto& s : sums) {
+    added.insert(added.end(), {s.mass, s.momentum_x, s.momentum_y, s.kinetic_energy, s.internal_energy,
+                               static_cast<double>(s.particles)});
+    lowest.insert(lowest.end(), {s.x_lo, s.y_lo});
+    highest.insert(highest.end(), {s.x_hi, s.y_hi});
+  }
+  comm.sum(std::span<double>(added));
+  comm.min(std::span<double>(lowest));
+  comm.max(std::span<double>(highest));
+  for (std::size_t k = 0; k < sums.size(); ++k) {
+    auto& s = sums[k];
+    const double* a = &added[6 * k];
+    s.mass = a[0], s.momentum_x = a[1], s.momentum_y = a[2], s.kinetic_energy = a[3], s.internal_energy = a[4];
+    s.particles = static_cast<long>(a[5]);
+    s.x_lo = lowest[2 * k], s.y_lo = lowest[2 * k + 1];
+    s.x_hi = highest[2 * k], s.y_hi = highest[2 * k + 1];
+  }
 }
 
 }  // namespace inchm

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/communicator.hpp"
 #include "particles/particle_store.hpp"
 
 namespace inchm {
@@ -21,5 +22,8 @@ struct ConservedSums {
 /// Sums in a fixed order (fixed-size chunks, then chunks in order), so the result does not
 /// depend on the thread count. Index = material, plus one more entry for the whole problem.
 std::vector<ConservedSums> conserved_sums(const ParticleStore& ps, int materials);
+
+/// The sums of every rank's particles, on every rank (nothing on one rank).
+void sum_over_ranks(std::vector<ConservedSums>& sums, const Communicator& comm);
 
 }  // namespace inchm

@@ -21,8 +21,10 @@
 #include "monitors/monitor.hpp"
 #include "shape/weights_lanes.hpp"
 #include "sim/balance.hpp"
+#include "sim/decomposition.hpp"
 #include "sim/diagnostics.hpp"
 #include "sim/events.hpp"
+#include "sim/gather.hpp"
 #include "sim/interrupt.hpp"
 #include "sim/output_folder.hpp"
 #include "sim/restore.hpp"
@@ -44,9 +46,15 @@ double peak_memory_bytes() {
   return 0.0;
 }
 
+/// The conserved sums of the run: every rank's particles (collective in a distributed run).
 std::vector<ConservedSums> sums_of(const Simulation& sim) {
-  return conserved_sums(sim.particles, static_cast<int>(sim.materials.size()));
+  auto sums = conserved_sums(sim.particles, static_cast<int>(sim.materials.size()));
+  sum_over_ranks(sums, sim.comm());
+  return sums;
 }
+
+/// The run's particle count (collective in a distributed run).
+long particle_total(const Simulation& sim) { return sim.comm().sum(static_cast<long>(sim.particles.size())); }
 
 /// Snapshot times from the scene, sorted, within (start, end].
 std::vector<double> output_times(const scene::Scene& s, double start) {
@@ -72,9 +80,12 @@ std::string format_seconds(double s) {
 /// effective_scene.toml: every key as it ran, then where it came from and the step plan.
 void write_effective_scene(const scene::Scene& scene, const Simulation& sim, const RunOptions& options, int threads,
                            const fs::path& dir) {
+  const long particles = particle_total(sim);
+  if (!sim.comm().is_root()) return;
   std::ostringstream eff;
   eff << scene.effective_toml() << "\n[provenance]\nrevision = \"" << INCHM_GIT_REVISION << "\"\nversion = \""
-      << INCHM_VERSION << "\"\nthreads = " << threads << "\nparticles = " << sim.particles.size() << "\nrestart = \""
+      << INCHM_VERSION << "\"\nthreads = " << threads << "\nranks = " << sim.comm().size()
+      << "\nparticles = " << particles << "\nrestart = \""
       << options.restart_file << "\"\ninitial_state = \"" << options.initial_state << "\"\nstep_plan = [";
   for (std::size_t k = 0; k < sim.plan.size(); ++k) eff << (k ? ", " : "") << '"' << sim.plan[k].name << '"';
   eff << "]\nprocesses = [";
@@ -118,6 +129,7 @@ struct RunReport {
   Balance balance;
   std::vector<std::string> warnings;  ///< said at the start (restart changes, thread count)
   std::vector<std::string> events;    ///< what the [[events]] did
+  io::JsonObject decomposition;       ///< an MPI run's blocks and migration (empty otherwise)
 };
 
 io::JsonObject ledger_json(const Ledger& l, const Baseline& base) {
@@ -150,10 +162,15 @@ io::JsonObject materials_json(const Simulation& sim) {
   return per_material;
 }
 
+/// summary.json (collective in a distributed run: the root writes it).
 void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulation& sim, const Baseline& base,
                    int threads, const std::vector<double>& stage_seconds, const Monitors& monitors,
                    const RunReport& r) {
-  const double particle_steps = static_cast<double>(sim.particles.size()) * static_cast<double>(r.steps_taken);
+  const long particles = particle_total(sim);
+  io::JsonObject per_material = materials_json(sim);
+  const double peak_memory = sim.comm().max(peak_memory_bytes());  // the largest rank's
+  if (!sim.comm().is_root()) return;
+  const double particle_steps = static_cast<double>(particles) * static_cast<double>(r.steps_taken);
   std::vector<std::string> names;
   io::JsonObject seconds;  // wall seconds per stage (a profile); the rest is output and monitors
   for (std::size_t k = 0; k < sim.plan.size(); ++k) {
@@ -172,14 +189,15 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
       .add("scene", scene.file)
       .add("revision", INCHM_GIT_REVISION)
       .add("threads", threads)
+      .add("ranks", sim.comm().size())
       .add("simd_target", simd_target())
       .add("steps", sim.step)
       .add("time", sim.time)
       .add("end_time", scene.run.real("end_time"))
       .add("wall_seconds", r.wall)
-      .add("particles", static_cast<long>(sim.particles.size()))
+      .add("particles", particles)
       .add("particle_steps_per_second", r.wall > 0 ? particle_steps / r.wall : 0.0)
-      .add("peak_memory_bytes", peak_memory_bytes())
+      .add("peak_memory_bytes", peak_memory)
       .add("mass_error_rel", r.balance.mass_error_rel)
       .add("momentum_error", r.balance.momentum_error)
       .add("momentum_error_components", sim.geometry.axisymmetric() ? "x (axial; the radial residual changes "
@@ -190,11 +208,12 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
       .add("momentum_scale", base.momentum_scale)
       .add("energy_error_rel", r.balance.energy_error_rel)
       .add("ledger", ledger_json(sim.ledger, base))
-      .add("materials", materials_json(sim))
+      .add("materials", per_material)
       .add("processes", sim.process_names)
       .add("step_plan", names)
       .add("stage_seconds", seconds)
       .add("metrics", metrics);
+  if (sim.comm().distributed()) j.add("decomposition", r.decomposition);
   io::write_text_atomically(dir / "summary.json", j.str() + "\n");
 }
 
@@ -203,8 +222,10 @@ void write_summary(const fs::path& dir, const scene::Scene& scene, const Simulat
 class TimeLoop {
  public:
   TimeLoop(const scene::Scene& scene, Simulation& sim, OutputFolder& out, Monitors& monitors, const Baseline& base,
-           std::vector<Event> events, bool quiet)
-      : scene_(scene),
+           std::vector<Event> events, bool quiet, Decomposition blocks)
+      : blocks_(std::move(blocks)),
+        balance_interval_(scene.run.integer("balance_interval")),
+        scene_(scene),
         sim_(sim),
         out_(out),
         monitors_(monitors),
@@ -244,6 +265,18 @@ class TimeLoop {
   void apply_due_changes();
 
  private:
+  Decomposition blocks_;
+  long balance_interval_;
+  long rebalances_ = 0;
+  long migrated_ = 0;
+
+ public:
+  /// Particles sent to another rank, and block moves, so far (summary.json "decomposition").
+  long migrated() const { return migrated_; }
+  long rebalances() const { return rebalances_; }
+  const Decomposition& blocks() const { return blocks_; }
+
+ private:
   void take_step(double dt);
   void check_time_step(double dt, double first_dt) const;
   bool monitors_stop(std::string& message);
@@ -279,6 +312,14 @@ void TimeLoop::take_step(double dt) {
     sim_.plan[k].run(sim_);
     stage_seconds_[k] += omp_get_wtime() - t0;
   }
+  if (!sim_.comm().distributed()) return;
+  sim_.sum_ledger_over_ranks();
+  // Particles go to the rank of their block; every balance_interval steps the blocks move first.
+  if ((sim_.step + 1) % balance_interval_ == 0) {
+    blocks_ = balanced_blocks(sim_, sim_.comm().size());
+    ++rebalances_;
+  }
+  migrated_ += migrate_particles(sim_, blocks_);
 }
 
 void TimeLoop::check_time_step(double dt, double first_dt) const {
@@ -299,6 +340,8 @@ void TimeLoop::check_time_step(double dt, double first_dt) const {
 }
 
 bool TimeLoop::monitors_stop(std::string& message) {
+  if (monitors_.empty()) return false;
+  const WholeParticles whole(sim_, true);  // a distributed run's monitors see every particle
   bool stop = false;
   for (auto& m : monitors_) {  // every monitor sees every step, even after one asked to stop
     std::string why;
@@ -417,11 +460,14 @@ void TimeLoop::run(std::string& message, Balance& balance) {
     if (at_output && !at_end) snapshot();
     if (landed && !at_end) ++next_output;
     if (!events_.empty() && run_events(message)) break;
-    if (interrupt_requested(std::chrono::duration<double>(Clock::now() - wall_start).count(), message)) {
+    if (sim_.comm().any(
+            interrupt_requested(std::chrono::duration<double>(Clock::now() - wall_start).count(), message))) {
+      message = sim_.comm().first_text(message);  // a signal or the wall clock on any rank stops all
       interrupted_ = true;
       break;
     }
-    if (!quiet_ && std::chrono::duration<double>(Clock::now() - last_progress).count() * 1e6 >= progress_every) {
+    if (!quiet_ && sim_.comm().is_root() &&
+        std::chrono::duration<double>(Clock::now() - last_progress).count() * 1e6 >= progress_every) {
       last_progress = Clock::now();
       progress(std::chrono::duration<double>(Clock::now() - wall_start).count());
     }
@@ -470,27 +516,40 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   else if (!options.initial_state.empty()) restore(sim, options.initial_state, base, false);
   else seed_particles(sim);
   if (!restart) base = baseline_of(sim);
+  // An MPI run: every rank made every particle (the same baseline); each keeps its block's.
+  Decomposition blocks;
+  if (options.comm.distributed()) {
+    blocks = balanced_blocks(sim, options.comm.size());
+    keep_own_particles(sim, blocks, options.comm.rank());
+    sim.spread_over(options.comm);
+  }
+  const bool speaks = !options.quiet && sim.comm().is_root();
   // Monitors measure from the state this run starts from (a restart starts them afresh).
   auto events = scene_events(sim);  // [[events]] checked against the simulation before anything is written
   auto monitors = make_monitors(scene, sim);
-  for (auto& m : monitors) m->start(sim);
+  {
+    const WholeParticles whole(sim, true);
+    for (auto& m : monitors) m->start(sim);
+  }
 
   make_output_folder(options);
   OutputFolder out(options.out_dir, sim);
   write_effective_scene(scene, sim, options, threads, out.dir());
-  TimeLoop loop(scene, sim, out, monitors, base, std::move(events), options.quiet);
-  if (!options.quiet)
-    std::cerr << "inchm: " << scene.file << ", " << sim.particles.size() << " particles, " << threads
-              << " thread(s)\nstep plan:\n"
+  TimeLoop loop(scene, sim, out, monitors, base, std::move(events), options.quiet, blocks);
+  const long particles = particle_total(sim);
+  if (speaks)
+    std::cerr << "inchm: " << scene.file << ", " << particles << " particles, " << threads << " thread(s)"
+              << (sim.comm().distributed() ? " on each of " + std::to_string(sim.comm().size()) + " MPI ranks" : "")
+              << "\nstep plan:\n"
               << describe(sim.plan);
   const long first_step = sim.step;
   // A run killed outright (SIGKILL, power loss) leaves this "running" summary: the pid tells a
   // reader whether the process is still there.
-  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, {}};
+  RunReport report{"running", "started; this file is rewritten when the run ends", "", 0.0, 0, Balance{}, {}, {}, {}};
   // The scene's warnings (printed when it was read), then the restart's (printed here).
   for (const auto& w : scene.warnings) report.warnings.push_back(w.text());
   for (const auto& w : restart_warnings) {
-    std::cerr << "inchm: warning: " << w << "\n";
+    if (sim.comm().is_root()) std::cerr << "inchm: warning: " << w << "\n";
     report.warnings.push_back(w);
   }
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
@@ -520,11 +579,15 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     report.status = "failed";
     report.message = std::string("numerical failure: ") + e.what();
     exit_code = kExitNumericalFailure;
-    std::cerr << "inchm: error: " << report.message << "\n";
+    // Every rank is here at once (core/fail_together.hpp): the dump is collective.
+    const bool root = sim.comm().is_root();
+    if (root) std::cerr << "inchm: error: " << report.message << "\n";
     try {
+      sim.sum_ledger_over_ranks();
       out.snapshot("failure_" + std::to_string(sim.step), base);
-      std::cerr << "inchm: last state written to " << (out.dir() / "fields").string() << "/failure_" << sim.step
-                << ".h5\n";
+      if (root)
+        std::cerr << "inchm: last state written to " << (out.dir() / "fields").string() << "/failure_" << sim.step
+                  << ".h5\n";
     } catch (const std::exception& dump_error) {
       std::cerr << "inchm: could not write the last state: " << dump_error.what() << "\n";
     }
@@ -533,12 +596,27 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   report.last_snapshot = loop.last_snapshot();
   report.events = loop.event_log();
   report.steps_taken = sim.step - first_step;
-  for (auto& m : monitors) {
-    m->finish(sim);
-    m->write_files(out.dir());
+  {
+    const WholeParticles whole(sim, true);
+    for (auto& m : monitors) m->finish(sim);
+  }
+  if (sim.comm().is_root())
+    for (auto& m : monitors) m->write_files(out.dir());
+  if (sim.comm().distributed()) {
+    const auto counts = particle_counts(sim);
+    report.decomposition = io::JsonObject()
+                               .add("ranks", sim.comm().size())
+                               .add("blocks_x", loop.blocks().px)
+                               .add("blocks_y", loop.blocks().py)
+                               .add("x_cuts", std::vector<double>(loop.blocks().x_cuts.begin(), loop.blocks().x_cuts.end()))
+                               .add("y_cuts", std::vector<double>(loop.blocks().y_cuts.begin(), loop.blocks().y_cuts.end()))
+                               .add("particles_per_rank", std::vector<double>(counts.begin(), counts.end()))
+                               .add("imbalance", Decomposition::imbalance(counts))
+                               .add("migrated_particles", sim.comm().sum(loop.migrated()))
+                               .add("rebalances", loop.rebalances());
   }
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
-  if (!options.quiet)
+  if (speaks)
     std::cerr << "inchm: " << report.status << " (" << report.message << "), " << report.steps_taken << " steps in "
               << format_seconds(report.wall) << ", energy error " << report.balance.energy_error_rel
               << floor_note(sim.ledger, base) << ", output in " << out.dir().string() << "\n";

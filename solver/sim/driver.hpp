@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "core/communicator.hpp"
+
 #include "processes/process.hpp"
 #include "scene/scene.hpp"
 
@@ -18,6 +20,8 @@ struct RunOptions {
   bool quiet = false;         ///< no progress lines
   /// The processes to choose from (null: process_registry(); tests add their own).
   const ProcessRegistry* processes = nullptr;
+  /// The ranks of an MPI run (main: MPI_COMM_WORLD in an INCHM_MPI build; one rank otherwise).
+  Communicator comm;
 };
 
 /// Returns the process exit code (0 ok, 3 numerical failure). Bad input throws InputError

@@ -5,6 +5,7 @@
 #include "inchm_revision.hpp"
 #include "io/atomic_file.hpp"
 #include "io/snapshot.hpp"
+#include "sim/gather.hpp"
 #include "sim/simulation.hpp"
 
 namespace inchm {
@@ -57,8 +58,12 @@ io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base, c
 
 }  // namespace
 
-OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim)
-    : dir_(dir), sim_(sim), effective_scene_(sim.scene().effective_toml()) {
+OutputFolder::OutputFolder(const fs::path& dir, Simulation& sim)
+    : dir_(dir), sim_(sim), writes_(sim.comm().is_root()), effective_scene_(sim.scene().effective_toml()) {
+  if (!writes_) {
+    sim.comm().barrier();  // the root has emptied the folder
+    return;
+  }
   fs::create_directories(dir_ / "fields");
   for (const char* f : {"summary.json", "history.csv", "materials.csv", "fields.xdmf", "effective_scene.toml"})
     fs::remove(dir_ / f);
@@ -78,9 +83,11 @@ OutputFolder::OutputFolder(const fs::path& dir, const Simulation& sim)
   history_.precision(17);
   materials_.open(dir_ / "materials.csv", std::ios::app);
   materials_.precision(17);
+  sim.comm().barrier();
 }
 
 void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Balance& bal) {
+  if (!writes_) return;
   const auto& t = sums.back();
   history_ << sim_.step << ',' << sim_.time << ',' << sim_.dt << ',' << t.mass << ',' << t.momentum_x << ','
            << t.momentum_y << ',' << t.kinetic_energy << ',' << t.internal_energy << ',' << t.total_energy() << ','
@@ -102,6 +109,8 @@ void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Bal
 }
 
 void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
+  const WholeParticles whole(sim_, false);
+  if (!whole.here()) return;  // this rank's particles went to the root
   SnapshotFields fields;
   core_fields(sim_.particles, fields);
   for (const auto& p : sim_.processes) p->write_fields(sim_, fields);

@@ -19,20 +19,23 @@ class Simulation;
 class OutputFolder {
  public:
   /// Creates the folder and removes a previous run's files (they must not pass for this run's).
-  OutputFolder(const std::filesystem::path& dir, const Simulation& sim);
+  /// In an MPI run the root rank writes every file; the others take part in the snapshots.
+  OutputFolder(const std::filesystem::path& dir, Simulation& sim);
 
   /// One history.csv row (whole problem: the sums, the balance, every ledger term) and one
   /// materials.csv row per material. `sums`: per material, then the whole problem.
   void history_row(const std::vector<ConservedSums>& sums, const Balance& balance);
   /// fields/<stem>.h5: the core datasets, each process's, the ledger and the baseline; listed
-  /// in fields.xdmf unless it is a failure dump.
+  /// in fields.xdmf unless it is a failure dump. Collective in an MPI run: every rank's
+  /// particles, ordered by id, go to the root, which writes the one file (sim/gather.hpp).
   void snapshot(const std::string& stem, const Baseline& base);
 
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
-  const Simulation& sim_;
+  Simulation& sim_;
+  bool writes_ = true;  ///< this rank writes the files (the root)
   std::ofstream history_, materials_;
   std::vector<io::XdmfEntry> xdmf_;
   std::string effective_scene_;  ///< stored in every snapshot: a restart checks what it changes

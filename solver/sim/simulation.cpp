@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 
 #include "core/errors.hpp"
 #include "stages/stages.hpp"
@@ -49,6 +50,31 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
     process_names.push_back(spec.name);
   }
   plan = build_step_plan(*this);
+}
+
+void Simulation::spread_over(const Communicator& comm) {
+  comm_ = comm;
+  grid.set_communicator(comm);
+  ledger_summed_ = ledger.values();
+}
+
+double Simulation::ledger_total(std::string_view name) const {
+  if (!comm_.distributed()) return ledger[name];
+  (void)ledger[name];  // an unknown name throws, as on one rank
+  const auto& terms = ledger.terms();
+  std::size_t k = 0;
+  while (terms[k].name != name) ++k;  // a known name (Ledger::operator[] checked it above on one rank)
+  return ledger_summed_[k] + comm_.sum(ledger.values()[k] - ledger_summed_[k]);
+}
+
+void Simulation::sum_ledger_over_ranks() {
+  if (!comm_.distributed()) return;
+  std::vector<double>& values = ledger.values();
+  std::vector<double> increments(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) increments[k] = values[k] - ledger_summed_[k];
+  comm_.sum(std::span<double>(increments));
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = ledger_summed_[k] + increments[k];
+  ledger_summed_ = values;
 }
 
 void Simulation::index_materials() {

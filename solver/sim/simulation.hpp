@@ -6,8 +6,10 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/communicator.hpp"
 #include "eos/eos.hpp"
 #include "fracture/fracture.hpp"
 #include "grid/geometry.hpp"
@@ -67,6 +69,23 @@ class Simulation {
   explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry());
 
   const scene::Scene& scene() const { return *scene_; }
+  /// The ranks the particles are spread over (sim/decomposition.hpp); the grid holds the same.
+  /// One rank until spread_over: seeding and restores run on every rank alike, with every particle.
+  const Communicator& comm() const { return comm_; }
+  /// From now on this rank holds only its own particles (sim/decomposition.hpp), node sums are
+  /// summed over `comm`, and the ledger is the run's total as of the last step's end.
+  void spread_over(const Communicator& comm);
+  /// The run's total of a ledger term now, over every rank: its value at the last step's end
+  /// plus every rank's increments since. Collective in a distributed run.
+  double ledger_total(std::string_view name) const;
+  /// Sum the ledger's increments since the last call over the ranks (the driver, after each
+  /// step); every rank then holds the run's totals.
+  void sum_ledger_over_ranks();
+  /// Whether this rank books the ledger terms of node work (boundaries, contact, reprojection,
+  /// node body forces) and of decisions every rank makes alike. Every rank holds the whole grid
+  /// and does every node loop, so exactly one rank books them; particle terms are booked by
+  /// the rank that owns the particle, and the driver sums each step's increments over ranks.
+  bool books_node_terms() const { return comm_.is_root(); }
   /// Whether particle p's material is a fluid without strength and without a fracture model:
   /// what the gas-dynamic options and audits act on. A fracture model's failures open cracks
   /// that a smoothing would average across (measured: quiet FLIP took 19 % of the speed of the
@@ -115,6 +134,8 @@ class Simulation {
 
  private:
   const scene::Scene* scene_;
+  Communicator comm_;
+  std::vector<double> ledger_summed_;  ///< the totals at the last sum_ledger_over_ranks
 };
 
 /// Fill the particle store from the scene's bodies (quarter-point layout by default).

@@ -113,11 +113,13 @@ void advance_nodes(Simulation& sim) {
       acc[3] += std::hypot(jx, jy);
     }
   });
-  sim.ledger["boundary_work"] += sums[0];
-  sim.ledger["boundary_impulse_x"] += sums[1];
-  sim.ledger["boundary_impulse_y"] += sums[2];
-  sim.ledger["boundary_impulse_magnitude"] += sums[3];
-  sim.ledger["friction_work"] += sums[4];
+  if (sim.books_node_terms()) {
+    sim.ledger["boundary_work"] += sums[0];
+    sim.ledger["boundary_impulse_x"] += sums[1];
+    sim.ledger["boundary_impulse_y"] += sums[2];
+    sim.ledger["boundary_impulse_magnitude"] += sums[3];
+    sim.ledger["friction_work"] += sums[4];
+  }
   for (int s = 0; s < 4; ++s)
     if (sim.boundaries[s].kind == scene::BoundaryKind::Piston) sim.piston_offset[s] += dt * sim.boundaries[s].velocity;
 }

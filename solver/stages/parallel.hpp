@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "grid/grid.hpp"
@@ -59,11 +60,34 @@ void scatter_to_nodes(std::size_t particles, std::size_t nodes, const std::vecto
   }
 }
 
-/// The same on every node of the grid's active ranges (grid/grid.hpp).
+/// Sum F node fields on the active ranges over the ranks of a distributed grid (one message:
+/// the ranges of every field packed into `buffer`). Nothing on one rank.
+template <int F>
+void sum_over_ranks(const Grid& g, const std::array<double*, F>& targets, std::vector<double>& buffer) {
+  const Communicator& comm = g.communicator();
+  if (!comm.distributed()) return;
+  std::size_t length = 0;
+  for (const auto& r : g.active()) length += r.end - r.begin;
+  buffer.resize(length * F);
+  double* at = buffer.data();
+  for (double* t : targets)
+    for (const auto& r : g.active()) at = std::copy(t + r.begin, t + r.end, at);
+  comm.sum(std::span<double>(buffer.data(), buffer.size()));
+  const double* from = buffer.data();
+  for (double* t : targets)
+    for (const auto& r : g.active()) {
+      std::copy(from, from + (r.end - r.begin), t + r.begin);
+      from += r.end - r.begin;
+    }
+}
+
+/// The same on every node of the grid's active ranges (grid/grid.hpp), summed over the ranks
+/// of a distributed grid.
 template <int F, class Kernel>
 void scatter_to_nodes(std::size_t particles, const Grid& g, const std::array<double*, F>& targets,
                       std::vector<double>& buffer, Kernel&& kernel) {
   scatter_to_nodes<F>(particles, g.node_count(), g.active(), targets, buffer, kernel);
+  sum_over_ranks<F>(g, targets, buffer);
 }
 
 /// Maximum of contributions per node from a particle loop: kernel(p, double* out) raises
@@ -105,6 +129,8 @@ template <class Kernel>
 void scatter_max_to_nodes(std::size_t particles, const Grid& g, double* target, std::vector<double>& buffer,
                           Kernel&& kernel) {
   scatter_max_to_nodes(particles, g.node_count(), g.active(), target, buffer, kernel);
+  if (g.communicator().distributed())
+    for (const auto& r : g.active()) g.communicator().max(std::span<double>(target + r.begin, r.end - r.begin));
 }
 
 /// The scatters on every node of an array of `nodes` (no grid: the helpers' own tests).

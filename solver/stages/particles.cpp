@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/fail_together.hpp"
 #include "core/lanes.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
@@ -254,9 +255,9 @@ std::array<double, 5> update_all(const ParticleStep& s, ParticleStore& ps) {
   return sums;
 }
 
-/// Rare path (update_all counted a bad particle): throw for the first one in order, so the
-/// message is deterministic.
-void throw_first_bad_particle(const Simulation& sim) {
+/// Rare path (update_all counted a bad particle): the message for the first one in order, so
+/// it is deterministic.
+std::string first_bad_particle(const Simulation& sim) {
   const auto& ps = sim.particles;
   for (std::size_t p = 0; p < ps.size(); ++p) {
     if (healthy(ps, p)) continue;
@@ -264,8 +265,9 @@ void throw_first_bad_particle(const Simulation& sim) {
     os << "particle " << ps.id[p] << " (material " << sim.materials[ps.material[p]].name << ") at (" << ps.x[p] << ", "
        << ps.y[p] << ") cm went bad at step " << sim.step + 1 << ": volume " << ps.volume[p] << ", density "
        << ps.density[p] << ", energy " << ps.energy[p] << ", velocity (" << ps.u[p] << ", " << ps.w[p] << ")";
-    throw NumericalFailure(os.str());
+    return os.str();
   }
+  return "a particle went bad";
 }
 
 }  // namespace
@@ -278,7 +280,7 @@ void update_particles(Simulation& sim) {
   if (!s.smoothing_to_internal) sim.ledger["smoothing_to_ledger"] += sums[1];
   sim.ledger["energy_floor_added"] += sums[2];
   sim.ledger["energy_floor_count"] += sums[3];
-  if (sums[4] > 0.0) throw_first_bad_particle(sim);
+  fail_together(sim.comm(), sums[4] > 0.0, [&] { return first_bad_particle(sim); });
 }
 
 void equation_of_state(Simulation& sim) { sim.evaluate_material_eos(); }
@@ -357,6 +359,7 @@ void choose_time_step(Simulation& sim) {
     fastest = std::max(fastest, signal_speed(ps, p, s, h));
     fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
   }
+  fastest = sim.comm().max(fastest), fastest_rate = sim.comm().max(fastest_rate);  // every rank: one dt
   // Solids add the longitudinal elastic wave's limit as a stage of their own (strength_time_step).
   double dt = fastest > 0.0 ? std::min(s.cfl * h / fastest, s.max_dt) : s.max_dt;
   // The volume update V (1 + dt div) must stay well away from zero: near an axis or a centre

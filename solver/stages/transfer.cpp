@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/fail_together.hpp"
 #include "shape/weights_lanes.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
@@ -162,13 +163,13 @@ void locate_particles(Simulation& sim) {
         outside = std::max(outside, static_cast<long>(p));
     }
   }
-  if (outside >= 0) {
+  fail_together(sim.comm(), outside >= 0, [&] {
     const auto p = static_cast<std::size_t>(outside);
     std::ostringstream os;
     os << "particle " << ps.id[p] << " (material " << sim.materials[ps.material[p]].name << ") left the grid at ("
        << ps.x[p] << ", " << ps.y[p] << ") cm";
-    throw NumericalFailure(os.str());
-  }
+    return os.str();
+  });
 }
 
 void project_to_grid(Simulation& sim) {

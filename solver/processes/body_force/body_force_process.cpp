@@ -109,6 +109,7 @@ class BodyForceProcess final : public Process {
       acc[1] += node_x_[i];
       acc[2] += node_y_[i];
     });
+    if (!sim.books_node_terms()) return;
     sim.ledger["body_force_work"] += sim.dt * sums[0];
     sim.ledger["body_force_impulse_x"] += sim.dt * sums[1];
     sim.ledger["body_force_impulse_y"] += sim.dt * sums[2];

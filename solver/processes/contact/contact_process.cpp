@@ -118,6 +118,14 @@ void find_active_nodes(Simulation& sim) {
       hi[f] = std::max(hi[f], my_hi[f]);
     }
   }
+  if (g.communicator().distributed()) {  // the same ranges on every rank: the node sums span them
+    std::array<double, 2 * Grid::kMaxFields> bounds{};
+    for (std::size_t f = 0; f < fields; ++f)
+      bounds[f] = -static_cast<double>(lo[f]), bounds[fields + f] = static_cast<double>(hi[f]);
+    g.communicator().max(std::span<double>(bounds.data(), 2 * fields));
+    for (std::size_t f = 0; f < fields; ++f)
+      lo[f] = static_cast<std::size_t>(-bounds[f]), hi[f] = static_cast<std::size_t>(bounds[fields + f]);
+  }
   std::array<NodeRange, Grid::kMaxFields> active;
   std::size_t ranges = 0;
   for (std::size_t f = 0; f < fields; ++f)

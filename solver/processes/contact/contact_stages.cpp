@@ -319,8 +319,10 @@ void resolve_contact(Simulation& sim) {
   if (c.gap_check) scatter_contact_fronts(sim);
   const auto sums =
       parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) { correct_node(g, c, spans, i, acc); });
-  sim.ledger["contact_work"] += sums[0];
-  sim.ledger["contact_impulse_residual"] += sums[1];
+  if (sim.books_node_terms()) {
+    sim.ledger["contact_work"] += sums[0];
+    sim.ledger["contact_impulse_residual"] += sums[1];
+  }
   sim.contact_nodes = static_cast<long>(sums[2]);
 }
 

@@ -95,6 +95,7 @@ void reproject_half_step(Simulation& sim, std::vector<double>& px, std::vector<d
         if ((g.contact_touching[i] >> f) & 1u)
           g.contact_heat[i + static_cast<std::size_t>(f) * layer] -= node / g.contact_mass[i];
   });
+  if (!sim.books_node_terms()) return;
   sim.ledger["boundary_work"] += sums[0];
   sim.ledger["friction_work"] += sums[1];
   sim.ledger["contact_work"] += sums[2];

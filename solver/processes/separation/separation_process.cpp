@@ -9,6 +9,7 @@
 
 #include "fracture/fragments.hpp"
 #include "scene/scene.hpp"
+#include "sim/gather.hpp"
 #include "sim/simulation.hpp"
 
 namespace inchm {
@@ -156,18 +157,30 @@ class SeparationProcess final : public Process {
 
   void maybe_assign(Simulation& sim) {
     ++since_;
-    const double failures = sim.ledger["fracture_failures"];
+    const double failures = sim.ledger_total("fracture_failures");  // every rank decides alike
     const bool failed_since = failures != failures_at_search_;
     if ((failed_since && since_ >= interval_) || since_ >= 20 * interval_) assign(sim);
   }
 
   /// Find the fragments and give each a field.
   void assign(Simulation& sim) const {
-    auto& ps = sim.particles;
     since_ = 0;
-    failures_at_search_ = sim.ledger["fracture_failures"];
+    failures_at_search_ = sim.ledger_total("fracture_failures");
+    if (!sim.comm().distributed()) {
+      colour_pieces(sim, sim.particles, body_);
+      return;
+    }
+    // Across ranks: every rank searches all particles (ordered by id: the serial order) and
+    // keeps its own particles' fields (sim/gather.hpp; the distributed search is not built).
+    gather_particles(sim, whole_, true, &where_);
+    colour_pieces(sim, whole_, whole_.process_fields.at("body"));
+    for (std::size_t p = 0; p < sim.particles.size(); ++p) sim.particles.field[p] = whole_.field[where_[p]];
+  }
+
+  /// The fragments of the particles `ps` (of bodies `body`), each given a field in ps.field.
+  void colour_pieces(Simulation& sim, ParticleStore& ps, const std::vector<double>& body) const {
     group_.resize(ps.size());
-    for (std::size_t p = 0; p < ps.size(); ++p) group_[p] = static_cast<std::int32_t>(body_[p]);
+    for (std::size_t p = 0; p < ps.size(); ++p) group_[p] = static_cast<std::int32_t>(body[p]);
     const auto it = ps.process_fields.find("damage");
     if (it == ps.process_fields.end()) failed_.clear();
     else failed_from_damage(it->second, failed_);
@@ -242,6 +255,7 @@ class SeparationProcess final : public Process {
       colour_[f] = c;
     }
     for (std::size_t p = 0; p < ps.size(); ++p) ps.field[p] = unit_label[p] < 0 ? 0 : colour_[unit_label[p]];
+    if (!sim.books_node_terms()) return;  // every rank found the same
     sim.ledger["separation_fragments"] = static_cast<double>(found.fragments.size());
     sim.ledger["separation_shared"] += shared;
     sim.ledger["separation_searches"] += 1.0;
@@ -262,6 +276,8 @@ class SeparationProcess final : public Process {
   mutable NeighbourScratch neighbours_;
   mutable std::vector<std::int32_t> unit_of_, debris_of_body_, unit_label_, degree_, adjacent_, fill_;
   mutable std::vector<double> unit_mass_;
+  mutable ParticleStore whole_;  // a distributed run's particles of every rank, and where this rank's are in it
+  mutable std::vector<std::size_t> where_;
 };
 
 }  // namespace

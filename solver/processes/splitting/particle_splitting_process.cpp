@@ -66,10 +66,15 @@ class ParticleSplittingProcess final : public Process {
         continue;
       parents_.push_back(p);
     }
-    if (parents_.empty()) return;  // the usual step: nothing allocated
+    const Communicator& comm = sim.comm();
+    // Across ranks every rank takes part: the new ids follow the largest id of all ranks, rank
+    // by rank (the same ids for a rank count; a serial run is one rank).
+    const long splits = static_cast<long>(parents_.size());
+    if ((comm.distributed() ? comm.sum(splits) : splits) == 0) return;  // the usual step: nothing allocated
     std::int32_t next_id = 0;
     for (std::size_t p = 0; p < n; ++p) next_id = std::max(next_id, ps.id[p]);
-    ++next_id;
+    next_id = static_cast<std::int32_t>(comm.max(static_cast<long>(next_id)) + 1 + 3 * comm.exclusive_prefix(splits));
+    if (parents_.empty()) return;
     const std::size_t added = 3 * parents_.size();
     // Copy every field of each parent into three new slots, then place the four children.
     ps.for_each_real_field([&](std::vector<double>& f) {

@@ -21,6 +21,7 @@
 #include "processes/stability_audit/stability_audit_process.hpp"
 
 #include <cmath>
+#include <span>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -86,15 +87,21 @@ class StabilityAuditProcess final : public Process {
 
   void finish(Simulation& sim) {
     const auto& ps = sim.particles;
-    const auto sums = parallel_sums<3>(ps.size(), [&](std::size_t p, std::array<double, 3>& acc) {
+    const auto local = parallel_sums<3>(ps.size(), [&](std::size_t p, std::array<double, 3>& acc) {
       if (!fluid(sim, p)) return;
       acc[0] += ps.mass[p] * ps.energy[p];
       acc[1] += ps.pressure[p] * (ps.volume[p] - volume_n_[p]);
       acc[2] += 0.5 * ps.mass[p] * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]);
     });
-    double& heat = sim.ledger["irreversible_heat"];
-    heat += sums[0] - energy_n_ + 0.5 * (pressure_n_dv_ + sums[1]);
-    const double kinetic = sums[2];
+    // Across ranks: the step's heat, the kinetic and the internal energy of all of them, so that
+    // every rank decides alike; the root books the heat (the driver sums the ledger over ranks).
+    std::array<double, 3> sums{local[0] - energy_n_ + 0.5 * (pressure_n_dv_ + local[1]), local[2], local[0]};
+    sim.comm().sum(std::span<double>(sums));
+    double& booked = sim.ledger["irreversible_heat"];
+    const double heat = booked + sums[0];
+    if (!sim.comm().distributed() || sim.books_node_terms()) booked = heat;
+    const double kinetic = sums[1];
+    sums[0] = sums[2];
     // Below round_off of the internal energy the running total is the sums' rounding (each step
     // differences two sums of U; measured |H| <= 4e-16 U over 379 steps on the stable wave at CFL 0.8).
     const double limit = tolerance_ * kinetic + kRoundOff * std::abs(sums[0]);

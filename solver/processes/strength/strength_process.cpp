@@ -17,7 +17,7 @@ using W = Placement::Where;
 /// bits as folding it into choose_time_step's maximum: cfl h / max(a, b) = min(cfl h / a, cfl h / b)
 /// exactly, since a correctly rounded division is monotonic.
 void strength_time_step(Simulation& sim) {
-  const double fastest = strength_signal_speed(sim);
+  const double fastest = sim.comm().max(strength_signal_speed(sim));
   if (fastest > 0.0) sim.dt_stable = std::min(sim.dt_stable, sim.settings.cfl * sim.grid.h() / fastest);
 }
 

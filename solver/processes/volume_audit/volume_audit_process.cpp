@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -51,9 +52,10 @@ class VolumeAuditProcess final : public Process {
     if (sim.step % interval_ != 0 && reference > 0.0) return;
     const double fill = median_fill(sim);
     if (!(fill > 0.0)) return;  // no interior cell (a lone particle layer): nothing to compare
-    sim.ledger["volume_fill"] = fill;
+    // Every rank finds the same median; one books it (the driver sums the ledger over ranks).
+    if (sim.books_node_terms()) sim.ledger["volume_fill"] = fill;
     if (!(reference > 0.0)) {
-      reference = fill;
+      if (sim.books_node_terms()) reference = fill;
       return;
     }
     const double ratio = fill / reference;
@@ -87,6 +89,8 @@ class VolumeAuditProcess final : public Process {
       volume_[c] += ps.volume[p];
       ++count_[c];
     }
+    sim.comm().sum(std::span<double>(volume_));  // the whole grid's cells on every rank
+    sim.comm().sum(std::span<double>(count_));
     auto filled = [&](int i, int j) {
       if (i < 0 || i >= nx || j < 0 || j >= ny) return true;  // beyond the edge: not a free surface
       return count_[static_cast<std::size_t>(i) * ny + j] > 0;
@@ -115,7 +119,7 @@ class VolumeAuditProcess final : public Process {
   double tolerance_;
   long long interval_;
   std::vector<double> volume_, interior_;  // kept from check to check: no allocation once sized
-  std::vector<int> count_;
+  std::vector<double> count_;  // particles per cell (a double: summed over ranks with the volumes)
   double worst_fill_ = 0.0;
   int worst_i_ = 0, worst_j_ = 0;
 };

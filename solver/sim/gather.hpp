@@ -1,0 +1,48 @@
+#pragma once
+/// @file gather.hpp
+/// @brief The particles of every rank in one store, ordered by id, for what reads them as a
+/// whole: the monitors, the snapshot writer and the separation's fragment search.
+///
+/// Ordered by id, the gathered store is the serial run's order wherever the serial store keeps
+/// its particles in id order (no numerics.sort_interval, no splitting): sums over it then have
+/// the serial bits. Its cost is the whole particle set on each receiving rank, O(N) a call: the
+/// distributed searches and the parallel writer of docs/mpi.md are what would remove it.
+
+#include <cstddef>
+#include <vector>
+
+#include "particles/particle_store.hpp"
+
+namespace inchm {
+
+class Simulation;
+
+/// Every rank's particles (all fields) into `out`, ordered by id: on every rank (`everywhere`),
+/// or on the root only (`out` left empty elsewhere). `where`, with `everywhere`, gets for each
+/// of this rank's particles its index in `out`.
+void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere,
+                      std::vector<std::size_t>* where = nullptr);
+
+/// For the lifetime of this object, sim.particles holds every rank's particles (on every rank,
+/// or on the root only), with the material lists to match; this rank's own come back after.
+/// The field arrays' contents are exchanged, not the arrays: references that processes hold to
+/// their fields stay valid. Nothing happens on one rank.
+class WholeParticles {
+ public:
+  WholeParticles(Simulation& sim, bool everywhere);
+  ~WholeParticles();
+  WholeParticles(const WholeParticles&) = delete;
+  WholeParticles& operator=(const WholeParticles&) = delete;
+  /// Whether this rank holds them (false on the other ranks of a root-only gather).
+  bool here() const { return here_; }
+
+ private:
+  Simulation& sim_;
+  ParticleStore own_;
+  bool swapped_ = false, here_ = true;
+};
+
+/// Exchange the contents of every field of two stores with the same fields.
+void swap_contents(ParticleStore& a, ParticleStore& b);
+
+}  // namespace inchm
