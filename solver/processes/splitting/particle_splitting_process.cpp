@@ -22,6 +22,7 @@
 #include "processes/splitting/particle_splitting_process.hpp"
 
 #include <algorithm>
+#include <span>
 #include <cstdint>
 
 #include "scene/scene.hpp"
@@ -67,13 +68,23 @@ class ParticleSplittingProcess final : public Process {
       parents_.push_back(p);
     }
     const Communicator& comm = sim.comm();
-    // Across ranks every rank takes part: the new ids follow the largest id of all ranks, rank
-    // by rank (the same ids for a rank count; a serial run is one rank).
+    // Across ranks every rank takes part, and the new ids follow the largest id of all ranks in
+    // the order of the parents' ids: the ids a serial run gives whenever its store is in id
+    // order (no numerics.sort_interval), whatever the rank count.
     const long splits = static_cast<long>(parents_.size());
     if ((comm.distributed() ? comm.sum(splits) : splits) == 0) return;  // the usual step: nothing allocated
     std::int32_t next_id = 0;
     for (std::size_t p = 0; p < n; ++p) next_id = std::max(next_id, ps.id[p]);
-    next_id = static_cast<std::int32_t>(comm.max(static_cast<long>(next_id)) + 1 + 3 * comm.exclusive_prefix(splits));
+    next_id = static_cast<std::int32_t>(comm.max(static_cast<long>(next_id)) + 1);
+    child_ids_.clear();
+    if (comm.distributed()) {
+      std::vector<std::int32_t> mine(parents_.size());
+      for (std::size_t k = 0; k < parents_.size(); ++k) mine[k] = ps.id[parents_[k]];
+      std::vector<std::int32_t> all = comm.all_gather(std::span<const std::int32_t>(mine));
+      std::sort(all.begin(), all.end());
+      for (std::int32_t id : mine)
+        child_ids_.push_back(next_id + 3 * static_cast<std::int32_t>(std::lower_bound(all.begin(), all.end(), id) - all.begin()));
+    }
     if (parents_.empty()) return;
     const std::size_t added = 3 * parents_.size();
     // Copy every field of each parent into three new slots, then place the four children.
@@ -94,7 +105,7 @@ class ParticleSplittingProcess final : public Process {
       for (int c = 0; c < 4; ++c) {
         const std::size_t q = slots[c];
         ps.material[q] = ps.material[p];
-        if (c > 0) ps.id[q] = next_id++;
+        if (c > 0) ps.id[q] = child_ids_.empty() ? next_id++ : child_ids_[k] + (c - 1);
         if (ps.has_fields) ps.field[q] = ps.field[p];
         const double yc = y + dy[c] * hy;
         const double share = 0.25 * sim.geometry.volume_weight(yc) / weight;  // planar: 1/4
@@ -113,6 +124,7 @@ class ParticleSplittingProcess final : public Process {
   /// A domain whose area is below this share of the volume was capped (max_domain_stretch).
   static constexpr double kConsistent = 0.99;
   double split_cells_;
+  std::vector<std::int32_t> child_ids_;  ///< across ranks: the first child id of each parent
   std::vector<std::size_t> parents_;
 };
 

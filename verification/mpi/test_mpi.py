@@ -1,0 +1,156 @@
+"""MPI runs against serial ones (issue 19, docs/mpi.md): `mpirun -np 2` and an oversubscribed
+`-np 4` of the build with -DINCHM_MPI=ON give the serial answer to round-off on every scene
+class here, repeat bit for bit, restart across rank counts, and stop together on a failure.
+
+Needs build-mpi/bin/inchm (scripts/setup builds it) and mpirun. Without them the tests skip,
+unless $INCHM_REQUIRE_MPI is set (scripts/test sets it: CI must not skip them).
+
+Measured (2026-12-24, 2 ranks x 1 thread, the steps below): the largest difference of any
+particle field from serial, relative to the field's or the flow's scale (compare_ranks.
+flow_scales), is 1e-12 or less on every scene (pulled bar 1.3e-15, closed box 1.0e-13, Noh
+1.1e-14, EFP 6e-32). The gate, 1e-9, leaves that round-off room to grow with the steps and is
+still many orders below what a missed sum over ranks gives (a node sum of one rank's particles
+only: O(1) at the rank boundary).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from verification.inchm_io import read_snapshot
+from verification.mpi import compare_ranks as cr
+from verification.vv import record
+
+pytestmark = pytest.mark.quick
+CASE = record.case("mpi")
+
+AGREEMENT_GATE = 1e-9
+ENERGY_GATE = 1e-12  # |energy_error_rel(MPI) - energy_error_rel(serial)|
+
+if not (cr.mpi_binary().is_file() and shutil.which("mpirun")):
+    if os.environ.get("INCHM_REQUIRE_MPI"):
+        raise RuntimeError(f"the MPI build {cr.mpi_binary()} or mpirun is missing (scripts/setup builds it)")
+    pytest.skip("no MPI build (build-mpi/bin/inchm) or no mpirun", allow_module_level=True)
+
+VERIFICATION = Path(__file__).resolve().parent.parent
+VALIDATION = VERIFICATION.parent / "validation"
+
+# (label, scene, steps): one scene per class of the V&V suite.
+SCENES = [
+    ("sod", VERIFICATION / "sod/sod_x.toml", 150),                              # planar gas, shock tube
+    ("noh_cylindrical", VERIFICATION / "noh/noh_cylindrical.toml", 100),        # axisymmetric gas, shock smoothing
+    ("closed_box", VERIFICATION / "conservation/closed_box.toml", 100),         # walls, conservation ledger
+    ("taylor_copper", VALIDATION / "taylor_bar/taylor_copper.toml", 60),        # strength, hardening
+    ("pulled_separated", VERIFICATION / "fracture/pulled_separated.toml", 100), # fracture, fragments, fields
+    ("bar_rebound", VERIFICATION / "contact/bar_rebound.toml", 100),            # contact of two bodies
+    ("elastic_mms", VERIFICATION / "elastic_mms/elastic_mms.toml", 60),         # body force (manufactured)
+    ("efp", VALIDATION / "efp/efp_4.0.toml", 25),                               # the EFP with its monitor
+]
+
+
+def _compare(label, scene, steps, ranks, work: Path, sets=()):
+    sets = [f"run.max_steps={steps}", *sets]
+    s_out, m_out = work / "serial", work / f"np{ranks}"
+    rs = cr.run_serial(scene, s_out, 1, sets)
+    assert rs.returncode == 0, rs.stderr[-3000:]
+    rm = cr.run_mpi(scene, m_out, ranks, 1, sets)
+    assert rm.returncode == 0, rm.stderr[-3000:]
+    d = cr.field_differences(cr.last_snapshot_path(s_out), cr.last_snapshot_path(m_out))
+    t = cr.totals_difference(s_out, m_out)
+    assert d["same_ids"], "the MPI run's particles are not the serial run's"
+    assert t["steps"][0] == t["steps"][1]
+    worst = max(d["fields"].values())
+    field = max(d["fields"], key=d["fields"].get)
+    return worst, field, t, cr.summary(m_out)
+
+
+@pytest.mark.parametrize("label,scene,steps", SCENES, ids=[s[0] for s in SCENES])
+def test_two_ranks_agree_with_serial(label, scene, steps, tmp_path):
+    worst, field, t, summary = _compare(label, scene, steps, 2, tmp_path)
+    CASE.metric(f"{label}_np2_difference", worst, "1",
+                f"largest difference of a particle field ({field}) from serial after {steps} steps, 2 ranks")
+    assert CASE.gate(f"{label}_np2_agrees", worst, "<=", AGREEMENT_GATE,
+                     f"{label}: 2 ranks against serial, worst field {field}")
+    energy = abs(t["energy_error_rel"][1] - t["energy_error_rel"][0])
+    assert CASE.gate(f"{label}_np2_energy", energy, "<=", ENERGY_GATE,
+                     f"{label}: the energy balance of 2 ranks against serial's")
+    assert summary["ranks"] == 2 and summary["decomposition"]["ranks"] == 2
+    assert sum(summary["decomposition"]["particles_per_rank"]) == summary["particles"]
+
+
+@pytest.mark.parametrize("label,scene,steps", [SCENES[0], SCENES[4], SCENES[5]],
+                         ids=[SCENES[0][0], SCENES[4][0], SCENES[5][0]])
+def test_four_oversubscribed_ranks_agree_with_serial(label, scene, steps, tmp_path):
+    worst, field, _, summary = _compare(label, scene, steps, 4, tmp_path)
+    CASE.metric(f"{label}_np4_difference", worst, "1",
+                f"largest difference of a particle field ({field}) from serial after {steps} steps, 4 ranks")
+    assert CASE.gate(f"{label}_np4_agrees", worst, "<=", AGREEMENT_GATE, f"{label}: 4 ranks against serial")
+    assert summary["decomposition"]["ranks"] == 4
+
+
+def _datasets_equal(a: Path, b: Path) -> bool:
+    A, B = read_snapshot(a), read_snapshot(b)
+    skip = ("time", "attrs", "path")  # the reader's additions
+    keys = [k for k in A if k not in skip]
+    return set(keys) == {k for k in B if k not in skip} and all(
+        np.array_equal(np.asarray(A[k]), np.asarray(B[k])) for k in keys)
+
+
+def test_repeats_bit_for_bit(tmp_path):
+    scene = VERIFICATION / "fracture/pulled_separated.toml"
+    sets = ["run.max_steps=100"]
+    for k in ("a", "b"):
+        r = cr.run_mpi(scene, tmp_path / k, 2, 1, sets)
+        assert r.returncode == 0, r.stderr[-3000:]
+    assert _datasets_equal(cr.last_snapshot_path(tmp_path / "a"), cr.last_snapshot_path(tmp_path / "b"))
+
+
+def test_restarts_across_rank_counts(tmp_path):
+    """Serial 80 steps against: 2 ranks 40 steps then serial 40 from their dump, and serial 40
+    then 3 ranks 40 (a restart reads every particle and keeps its block's)."""
+    scene = VERIFICATION / "fracture/pulled_separated.toml"
+    whole = tmp_path / "whole"
+    assert cr.run_serial(scene, whole, 1, ["run.max_steps=80"]).returncode == 0
+    first_mpi, first_serial = tmp_path / "first_np2", tmp_path / "first_serial"
+    assert cr.run_mpi(scene, first_mpi, 2, 1, ["run.max_steps=40"]).returncode == 0
+    assert cr.run_serial(scene, first_serial, 1, ["run.max_steps=40"]).returncode == 0
+    then_serial, then_mpi = tmp_path / "then_serial", tmp_path / "then_np3"
+    r = cr.run_serial(scene, then_serial, 1, ["run.max_steps=40"],
+                      ["--restart", str(cr.last_snapshot_path(first_mpi))])
+    assert r.returncode == 0, r.stderr[-3000:]
+    r = cr.run_mpi(scene, then_mpi, 3, 1, ["run.max_steps=40"], ["--restart", str(cr.last_snapshot_path(first_serial))])
+    assert r.returncode == 0, r.stderr[-3000:]
+    for label, out in (("np2_then_serial", then_serial), ("serial_then_np3", then_mpi)):
+        d = cr.field_differences(cr.last_snapshot_path(whole), cr.last_snapshot_path(out))
+        assert d["same_ids"]
+        worst = max(d["fields"].values())
+        CASE.metric(f"restart_{label}_difference", worst, "1", f"restart {label} against 80 serial steps")
+        assert CASE.gate(f"restart_{label}_agrees", worst, "<=", AGREEMENT_GATE, f"restart {label}")
+        assert cr.summary(out)["steps"] == 80
+
+
+def test_a_failure_stops_every_rank_with_a_dump(tmp_path):
+    """A numerical failure (here the step budget: the run cannot finish) ends every rank with exit
+    3, one message, the failure dump of every particle and summary.json status "failed"."""
+    out = tmp_path / "fail"
+    r = cr.run_mpi(VERIFICATION / "sod/sod_x.toml", out, 2, 1, ["run.step_budget=10"])
+    assert r.returncode == 3, r.stderr[-3000:]
+    assert r.stderr.count("numerical failure") == 1, r.stderr
+    s = cr.summary(out)
+    assert s["status"] == "failed"
+    dumps = list((out / "fields").glob("failure_*.h5"))
+    assert len(dumps) == 1
+    assert len(read_snapshot(dumps[0])["id"]) == s["particles"]
+
+
+def test_bad_input_says_so_once(tmp_path):
+    r = cr.run_mpi(VERIFICATION / "bad_input/unknown_key.toml", tmp_path / "bad", 2, 1)
+    assert r.returncode == 2, r.stderr[-3000:]
+    assert r.stderr.count("unknown_key.toml") >= 1
+    first = r.stderr.strip().splitlines()[0]
+    assert r.stderr.count(first) == 1, "every rank printed the error"
