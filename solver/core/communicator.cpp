@@ -91,32 +91,47 @@ Communicator Communicator::world() {
   MPI_Comm_rank(MPI_COMM_WORLD, &c.rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &c.size_);
   c.handle_ = reinterpret_cast<std::intptr_t>(MPI_COMM_WORLD);
+  c.stats_ = std::make_shared<Stats>();
   return c;
 }
 
+Communicator::Timed::Timed(const Communicator& c) : stats_(c.stats_.get()), start_(stats_ ? MPI_Wtime() : 0.0) {}
+Communicator::Timed::~Timed() {
+  if (!stats_) return;
+  stats_->seconds += MPI_Wtime() - start_;
+  ++stats_->calls;
+}
+
 void Communicator::sum(std::span<double> v) const {
+  const Timed timed(*this);
   if (distributed()) allreduce(handle_, v, MPI_SUM);
 }
 void Communicator::max(std::span<double> v) const {
+  const Timed timed(*this);
   if (distributed()) allreduce(handle_, v, MPI_MAX);
 }
 void Communicator::min(std::span<double> v) const {
+  const Timed timed(*this);
   if (distributed()) allreduce(handle_, v, MPI_MIN);
 }
 void Communicator::sum(std::span<long> v) const {
+  const Timed timed(*this);
   if (distributed()) allreduce(handle_, v, MPI_SUM);
 }
 long Communicator::max(long v) const {
+  const Timed timed(*this);
   if (distributed()) allreduce(handle_, std::span<long>(&v, 1), MPI_MAX);
   return v;
 }
 long Communicator::exclusive_prefix(long count) const {
+  const Timed timed(*this);
   if (!distributed()) return 0;
   long before = 0;
   MPI_Exscan(&count, &before, 1, MPI_LONG, MPI_SUM, comm_of(handle_));
   return rank_ == 0 ? 0 : before;
 }
 std::vector<double> Communicator::all_gather(std::span<const double> v, std::vector<int>* counts) const {
+  const Timed timed(*this);
   if (!distributed()) {
     if (counts) *counts = {static_cast<int>(v.size())};
     return {v.begin(), v.end()};
@@ -124,6 +139,7 @@ std::vector<double> Communicator::all_gather(std::span<const double> v, std::vec
   return all_gather_impl(handle_, size_, v, counts);
 }
 std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t> v, std::vector<int>* counts) const {
+  const Timed timed(*this);
   if (!distributed()) {
     if (counts) *counts = {static_cast<int>(v.size())};
     return {v.begin(), v.end()};
@@ -131,14 +147,17 @@ std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t>
   return all_gather_impl(handle_, size_, v, counts);
 }
 std::vector<double> Communicator::gather_to_root(std::span<const double> v) const {
+  const Timed timed(*this);
   if (!distributed()) return {v.begin(), v.end()};
   return gather_root_impl(handle_, rank_, size_, v);
 }
 std::vector<std::int32_t> Communicator::gather_to_root(std::span<const std::int32_t> v) const {
+  const Timed timed(*this);
   if (!distributed()) return {v.begin(), v.end()};
   return gather_root_impl(handle_, rank_, size_, v);
 }
 std::string Communicator::broadcast(const std::string& text) const {
+  const Timed timed(*this);
   if (!distributed()) return text;
   long n = static_cast<long>(text.size());
   MPI_Bcast(&n, 1, MPI_LONG, 0, comm_of(handle_));
@@ -148,14 +167,17 @@ std::string Communicator::broadcast(const std::string& text) const {
   return out;
 }
 std::vector<double> Communicator::exchange(const std::vector<std::vector<double>>& send) const {
+  const Timed timed(*this);
   if (!distributed()) return send.empty() ? std::vector<double>{} : send[0];
   return exchange_impl(handle_, size_, send);
 }
 std::vector<std::int32_t> Communicator::exchange(const std::vector<std::vector<std::int32_t>>& send) const {
+  const Timed timed(*this);
   if (!distributed()) return send.empty() ? std::vector<std::int32_t>{} : send[0];
   return exchange_impl(handle_, size_, send);
 }
 void Communicator::barrier() const {
+  const Timed timed(*this);
   if (distributed()) MPI_Barrier(comm_of(handle_));
 }
 
@@ -176,6 +198,9 @@ void MpiSession::abort_all(int code) {
 bool built_with_mpi() { return true; }
 
 #else  // a serial build: one rank
+
+Communicator::Timed::Timed(const Communicator& c) : stats_(c.stats_.get()), start_(0.0) {}
+Communicator::Timed::~Timed() = default;
 
 Communicator Communicator::world() { return {}; }
 void Communicator::sum(std::span<double>) const {}
@@ -220,7 +245,9 @@ std::string Communicator::first_text(const std::string& text) const {
   const std::vector<std::int32_t> all = all_gather(std::span<const std::int32_t>(mine), &counts);
   std::size_t at = 0;
   for (int c : counts) {
-    if (c > 0) return std::string(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + c));
+    if (c > 0)
+      return std::string(all.begin() + static_cast<std::ptrdiff_t>(at),
+                         all.begin() + static_cast<std::ptrdiff_t>(at + c));
     at += static_cast<std::size_t>(c);
   }
   return "";

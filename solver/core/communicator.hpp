@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -68,9 +69,31 @@ class Communicator {
 
   void barrier() const;
 
+  /// Wall seconds this rank spent in the collectives so far, waiting included, and their count
+  /// (shared by every copy of a communicator made by world()).
+  double seconds() const { return stats_ ? stats_->seconds : 0.0; }
+  long calls() const { return stats_ ? stats_->calls : 0; }
+
  private:
+  struct Stats {
+    double seconds = 0;
+    long calls = 0;
+  };
+  /// Counts one collective: its wall time from construction to destruction.
+  class Timed {
+   public:
+    explicit Timed(const Communicator& c);
+    ~Timed();
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
+
+   private:
+    Stats* stats_;
+    double start_;
+  };
   int rank_ = 0, size_ = 1;
   std::intptr_t handle_ = 0;  ///< the MPI_Comm, as an integer (the header stays free of mpi.h)
+  std::shared_ptr<Stats> stats_;
 };
 
 /// MPI_Init_thread / MPI_Finalize for the lifetime of main() (no-op in a serial build).

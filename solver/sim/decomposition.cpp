@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <string>
 #include <span>
+#include <string>
 
 #include "core/errors.hpp"
 #include "sim/simulation.hpp"
@@ -36,7 +36,8 @@ std::vector<int> even_cuts(const std::vector<double>& counts, int parts) {
   int b = 0;
   for (int k = 1; k < parts; ++k) {
     const double target = total * k / parts;
-    while (b < bins && run + counts[static_cast<std::size_t>(b)] <= target) run += counts[static_cast<std::size_t>(b++)];
+    while (b < bins && run + counts[static_cast<std::size_t>(b)] <= target)
+      run += counts[static_cast<std::size_t>(b++)];
     // Cut at b or b + 1, whichever lands nearer the target.
     if (b < bins && target - run > run + counts[static_cast<std::size_t>(b)] - target)
       run += counts[static_cast<std::size_t>(b++)];
@@ -74,14 +75,17 @@ Decomposition balanced_blocks(const Simulation& sim, int ranks) {
     if (ranks % px != 0) continue;
     const int py = ranks / px;
     if (px > g.cells_x() || py > g.cells_y()) continue;
-    const double shape = std::abs(std::log((static_cast<double>(g.cells_x()) / px) / (static_cast<double>(g.cells_y()) / py)));
+    const double shape =
+        std::abs(std::log((static_cast<double>(g.cells_x()) / px) / (static_cast<double>(g.cells_y()) / py)));
     if (shape < best) best = shape, d.px = px, d.py = py;
   }
   if (d.px * d.py != ranks)
     throw InputError(SourceLocation{"command line", 0, 0},
-                     std::to_string(ranks) + " MPI ranks cannot share a grid of " + std::to_string(g.cells_x()) + " x " +
-                         std::to_string(g.cells_y()) + " cells: every block needs a cell column and row; use fewer ranks");
-  std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0), rows(static_cast<std::size_t>(g.cells_y()), 0.0);
+                     std::to_string(ranks) + " MPI ranks cannot share a grid of " + std::to_string(g.cells_x()) +
+                         " x " + std::to_string(g.cells_y()) +
+                         " cells: every block needs a cell column and row; use fewer ranks");
+  std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
+      rows(static_cast<std::size_t>(g.cells_y()), 0.0);
   const auto& ps = sim.particles;
   for (std::size_t p = 0; p < ps.size(); ++p) {
     columns[static_cast<std::size_t>(cell_of(ps.x[p], g.x_min(), g.h(), g.cells_x()))] += 1.0;
@@ -160,7 +164,8 @@ long migrate_particles(Simulation& sim, const Decomposition& blocks) {
 }
 
 std::vector<long> particle_counts(const Simulation& sim) {
-  const auto counts = sim.comm().all_gather(std::span<const double>(std::vector<double>{static_cast<double>(sim.particles.size())}));
+  const auto counts =
+      sim.comm().all_gather(std::span<const double>(std::vector<double>{static_cast<double>(sim.particles.size())}));
   return {counts.begin(), counts.end()};
 }
 

@@ -85,8 +85,8 @@ void write_effective_scene(const scene::Scene& scene, const Simulation& sim, con
   std::ostringstream eff;
   eff << scene.effective_toml() << "\n[provenance]\nrevision = \"" << INCHM_GIT_REVISION << "\"\nversion = \""
       << INCHM_VERSION << "\"\nthreads = " << threads << "\nranks = " << sim.comm().size()
-      << "\nparticles = " << particles << "\nrestart = \""
-      << options.restart_file << "\"\ninitial_state = \"" << options.initial_state << "\"\nstep_plan = [";
+      << "\nparticles = " << particles << "\nrestart = \"" << options.restart_file << "\"\ninitial_state = \""
+      << options.initial_state << "\"\nstep_plan = [";
   for (std::size_t k = 0; k < sim.plan.size(); ++k) eff << (k ? ", " : "") << '"' << sim.plan[k].name << '"';
   eff << "]\nprocesses = [";
   for (std::size_t k = 0; k < sim.process_names.size(); ++k)
@@ -267,6 +267,7 @@ class TimeLoop {
  private:
   Decomposition blocks_;
   long balance_interval_;
+  ParticleStore gathered_;  ///< the monitors' view of every rank's particles, kept between steps
   long rebalances_ = 0;
   long migrated_ = 0;
 
@@ -341,7 +342,8 @@ void TimeLoop::check_time_step(double dt, double first_dt) const {
 
 bool TimeLoop::monitors_stop(std::string& message) {
   if (monitors_.empty()) return false;
-  const WholeParticles whole(sim_, true);  // a distributed run's monitors see every particle
+  const WholeParticles whole(sim_, gathered_, true,
+                             Gathered::Pieces);  // a distributed run's monitors see every particle
   bool stop = false;
   for (auto& m : monitors_) {  // every monitor sees every step, even after one asked to stop
     std::string why;
@@ -518,6 +520,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   if (!restart) base = baseline_of(sim);
   // An MPI run: every rank made every particle (the same baseline); each keeps its block's.
   Decomposition blocks;
+  ParticleStore gathered;  // the monitors' view of every rank's particles (sim/gather.hpp)
   if (options.comm.distributed()) {
     blocks = balanced_blocks(sim, options.comm.size());
     keep_own_particles(sim, blocks, options.comm.rank());
@@ -528,7 +531,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   auto events = scene_events(sim);  // [[events]] checked against the simulation before anything is written
   auto monitors = make_monitors(scene, sim);
   {
-    const WholeParticles whole(sim, true);
+    const WholeParticles whole(sim, gathered, true, Gathered::Pieces);
     for (auto& m : monitors) m->start(sim);
   }
 
@@ -597,23 +600,26 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   report.events = loop.event_log();
   report.steps_taken = sim.step - first_step;
   {
-    const WholeParticles whole(sim, true);
+    const WholeParticles whole(sim, gathered, true, Gathered::Pieces);
     for (auto& m : monitors) m->finish(sim);
   }
   if (sim.comm().is_root())
     for (auto& m : monitors) m->write_files(out.dir());
   if (sim.comm().distributed()) {
     const auto counts = particle_counts(sim);
-    report.decomposition = io::JsonObject()
-                               .add("ranks", sim.comm().size())
-                               .add("blocks_x", loop.blocks().px)
-                               .add("blocks_y", loop.blocks().py)
-                               .add("x_cuts", std::vector<double>(loop.blocks().x_cuts.begin(), loop.blocks().x_cuts.end()))
-                               .add("y_cuts", std::vector<double>(loop.blocks().y_cuts.begin(), loop.blocks().y_cuts.end()))
-                               .add("particles_per_rank", std::vector<double>(counts.begin(), counts.end()))
-                               .add("imbalance", Decomposition::imbalance(counts))
-                               .add("migrated_particles", sim.comm().sum(loop.migrated()))
-                               .add("rebalances", loop.rebalances());
+    report.decomposition =
+        io::JsonObject()
+            .add("ranks", sim.comm().size())
+            .add("blocks_x", loop.blocks().px)
+            .add("blocks_y", loop.blocks().py)
+            .add("x_cuts", std::vector<double>(loop.blocks().x_cuts.begin(), loop.blocks().x_cuts.end()))
+            .add("y_cuts", std::vector<double>(loop.blocks().y_cuts.begin(), loop.blocks().y_cuts.end()))
+            .add("particles_per_rank", std::vector<double>(counts.begin(), counts.end()))
+            .add("imbalance", Decomposition::imbalance(counts))
+            .add("migrated_particles", sim.comm().sum(loop.migrated()))
+            .add("rebalances", loop.rebalances())
+            .add("communication_seconds", sim.comm().max(sim.comm().seconds()))
+            .add("collectives", sim.comm().calls());
   }
   write_summary(out.dir(), scene, sim, base, threads, loop.stage_seconds(), monitors, report);
   if (speaks)

@@ -1,6 +1,7 @@
 #include "sim/gather.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <span>
@@ -19,6 +20,20 @@ void shape_like(const ParticleStore& like, ParticleStore& out, std::size_t n) {
   out.resize(n);
 }
 
+/// The real fields a gather carries, in a fixed order (the same for every store of the run).
+std::vector<std::vector<double>*> carried_fields(ParticleStore& ps, Gathered which) {
+  std::vector<std::vector<double>*> fields;
+  if (which == Gathered::All) {
+    ps.for_each_real_field([&](std::vector<double>& f) { fields.push_back(&f); });
+    return fields;
+  }
+  fields = {&ps.x, &ps.y, &ps.u, &ps.w, &ps.mass, &ps.half_x, &ps.half_y};
+  if (ps.has_strength) fields.push_back(&ps.plastic_strain);
+  for (const char* name : {"body", "damage"})
+    if (auto it = ps.process_fields.find(name); it != ps.process_fields.end()) fields.push_back(&it->second);
+  return fields;
+}
+
 }  // namespace
 
 void swap_contents(ParticleStore& a, ParticleStore& b) {
@@ -31,19 +46,20 @@ void swap_contents(ParticleStore& a, ParticleStore& b) {
   a.field.swap(b.field);
 }
 
-void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere, std::vector<std::size_t>* where) {
+void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere, std::vector<std::size_t>* where,
+                      Gathered which) {
   const Communicator& comm = sim.comm();
   auto& ps = const_cast<ParticleStore&>(sim.particles);  // read only: for_each_real_field is not const
   const std::size_t n = ps.size();
-  std::size_t real_fields = 0;
-  ps.for_each_real_field([&](std::vector<double>&) { ++real_fields; });
+  const auto sent = carried_fields(ps, which);
+  const std::size_t real_fields = sent.size();
   const std::size_t int_fields = ps.has_fields ? 3 : 2;
   std::vector<double> reals;
   reals.reserve(n * real_fields);
   std::vector<std::int32_t> ints;
   ints.reserve(n * int_fields);
   for (std::size_t p = 0; p < n; ++p) {
-    ps.for_each_real_field([&](std::vector<double>& f) { reals.push_back(f[p]); });
+    for (const auto* f : sent) reals.push_back((*f)[p]);
     ints.push_back(ps.id[p]);
     ints.push_back(ps.material[p]);
     if (ps.has_fields) ints.push_back(ps.field[p]);
@@ -59,11 +75,13 @@ void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return all_ints[a * int_fields] < all_ints[b * int_fields]; });
   shape_like(ps, out, total);
-  std::size_t k = 0;
-  out.for_each_real_field([&](std::vector<double>& f) {
+  if (which != Gathered::All)
+    out.for_each_real_field([&](std::vector<double>& f) { std::fill(f.begin(), f.end(), std::nan("")); });
+  const auto received = carried_fields(out, which);
+  for (std::size_t k = 0; k < received.size(); ++k) {
+    auto& f = *received[k];
     for (std::size_t q = 0; q < total; ++q) f[q] = all_reals[order[q] * real_fields + k];
-    ++k;
-  });
+  }
   for (std::size_t q = 0; q < total; ++q) {
     out.id[q] = all_ints[order[q] * int_fields];
     out.material[q] = all_ints[order[q] * int_fields + 1];
@@ -71,7 +89,8 @@ void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere
   }
   if (where && everywhere) {
     std::size_t offset = 0;
-    for (int r = 0; r < comm.rank(); ++r) offset += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]) / int_fields;
+    for (int r = 0; r < comm.rank(); ++r)
+      offset += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]) / int_fields;
     std::vector<std::size_t> slot(total);
     for (std::size_t q = 0; q < total; ++q) slot[order[q]] = q;
     where->resize(n);
@@ -79,9 +98,10 @@ void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere
   }
 }
 
-WholeParticles::WholeParticles(Simulation& sim, bool everywhere) : sim_(sim) {
+WholeParticles::WholeParticles(Simulation& sim, ParticleStore& scratch, bool everywhere, Gathered which)
+    : sim_(sim), own_(scratch) {
   if (!sim.comm().distributed()) return;
-  gather_particles(sim, own_, everywhere);
+  gather_particles(sim, own_, everywhere, nullptr, which);
   here_ = everywhere || sim.comm().is_root();
   if (!here_) return;
   swap_contents(sim.particles, own_);  // own_ now holds this rank's particles

@@ -17,11 +17,21 @@ namespace inchm {
 
 class Simulation;
 
-/// Every rank's particles (all fields) into `out`, ordered by id: on every rank (`everywhere`),
-/// or on the root only (`out` left empty elsewhere). `where`, with `everywhere`, gets for each
-/// of this rank's particles its index in `out`.
+/// Which fields a gather carries.
+enum class Gathered {
+  All,
+  /// What the monitors (solver/monitors/) and the fragment search of the separation read:
+  /// centres, domains, velocities, mass, material, id, velocity field, plastic strain, damage and
+  /// body. Every other field is NaN in the gathered store, so that a reader that came to need
+  /// one would show it at once.
+  Pieces
+};
+
+/// Every rank's particles into `out`, ordered by id: on every rank (`everywhere`), or on the
+/// root only (`out` left empty elsewhere). `where`, with `everywhere`, gets for each of this
+/// rank's particles its index in `out`.
 void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere,
-                      std::vector<std::size_t>* where = nullptr);
+                      std::vector<std::size_t>* where = nullptr, Gathered which = Gathered::All);
 
 /// For the lifetime of this object, sim.particles holds every rank's particles (on every rank,
 /// or on the root only), with the material lists to match; this rank's own come back after.
@@ -29,7 +39,9 @@ void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere
 /// their fields stay valid. Nothing happens on one rank.
 class WholeParticles {
  public:
-  WholeParticles(Simulation& sim, bool everywhere);
+  /// `scratch`: the caller's store for the exchange, kept between calls (a fresh one each
+  /// time cost 60 ms a call in page faults on 95 000 particles, measured).
+  WholeParticles(Simulation& sim, ParticleStore& scratch, bool everywhere, Gathered which = Gathered::All);
   ~WholeParticles();
   WholeParticles(const WholeParticles&) = delete;
   WholeParticles& operator=(const WholeParticles&) = delete;
@@ -38,7 +50,7 @@ class WholeParticles {
 
  private:
   Simulation& sim_;
-  ParticleStore own_;
+  ParticleStore& own_;
   bool swapped_ = false, here_ = true;
 };
 

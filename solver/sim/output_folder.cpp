@@ -109,7 +109,7 @@ void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Bal
 }
 
 void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
-  const WholeParticles whole(sim_, false);
+  const WholeParticles whole(sim_, gathered_, false);
   if (!whole.here()) return;  // this rank's particles went to the root
   SnapshotFields fields;
   core_fields(sim_.particles, fields);

@@ -172,7 +172,7 @@ class SeparationProcess final : public Process {
     }
     // Across ranks: every rank searches all particles (ordered by id: the serial order) and
     // keeps its own particles' fields (sim/gather.hpp; the distributed search is not built).
-    gather_particles(sim, whole_, true, &where_);
+    gather_particles(sim, whole_, true, &where_, Gathered::Pieces);
     colour_pieces(sim, whole_, whole_.process_fields.at("body"));
     for (std::size_t p = 0; p < sim.particles.size(); ++p) sim.particles.field[p] = whole_.field[where_[p]];
   }

@@ -22,8 +22,8 @@
 #include "processes/splitting/particle_splitting_process.hpp"
 
 #include <algorithm>
-#include <span>
 #include <cstdint>
+#include <span>
 
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
@@ -83,7 +83,8 @@ class ParticleSplittingProcess final : public Process {
       std::vector<std::int32_t> all = comm.all_gather(std::span<const std::int32_t>(mine));
       std::sort(all.begin(), all.end());
       for (std::int32_t id : mine)
-        child_ids_.push_back(next_id + 3 * static_cast<std::int32_t>(std::lower_bound(all.begin(), all.end(), id) - all.begin()));
+        child_ids_.push_back(next_id +
+                             3 * static_cast<std::int32_t>(std::lower_bound(all.begin(), all.end(), id) - all.begin()));
     }
     if (parents_.empty()) return;
     const std::size_t added = 3 * parents_.size();

@@ -119,7 +119,7 @@ class VolumeAuditProcess final : public Process {
   double tolerance_;
   long long interval_;
   std::vector<double> volume_, interior_;  // kept from check to check: no allocation once sized
-  std::vector<double> count_;  // particles per cell (a double: summed over ranks with the volumes)
+  std::vector<double> count_;              // particles per cell (a double: summed over ranks with the volumes)
   double worst_fill_ = 0.0;
   int worst_i_ = 0, worst_j_ = 0;
 };
