@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "core/communicator.hpp"
+#include "grid/node_windows.hpp"
 
 namespace inchm {
 
@@ -70,11 +71,16 @@ class Grid {
   /// The most velocity fields a grid may have (the separation's max_fields limit).
   static constexpr int kMaxFields = 64;
   /// The ranks whose particles share this grid (core/communicator.hpp). A distributed run
-  /// keeps the whole grid on every rank and sums the node values of every particle-to-node
-  /// scatter over the ranks (stages/parallel.hpp), so node-only work sees the same nodes as a
-  /// serial run; a grid of one rank (the default) does nothing more.
+  /// keeps the whole grid on every rank and completes the node values of every particle-to-node
+  /// scatter over the ranks on the nodes this rank needs (stages/parallel.hpp, `windows`); a
+  /// grid of one rank (the default) does nothing more.
   const Communicator& communicator() const { return comm_; }
   void set_communicator(const Communicator& comm) { comm_ = comm; }
+  /// Whether this rank counts node `index` in node totals (ledger terms of node work): always on
+  /// one rank; across ranks, once per node (grid/node_windows.hpp).
+  bool books(std::size_t index) const { return !comm_.distributed() || windows.books(index); }
+  /// A distributed run's node windows, set by locate_particles every step.
+  NodeWindows windows;
 
   /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
   std::size_t index(int i, int j) const {

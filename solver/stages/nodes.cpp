@@ -100,7 +100,7 @@ void advance_nodes(Simulation& sim) {
     g.half_y[i] = half[1];
     g.delta_x[i] = dv[0];
     g.delta_y[i] = dv[1];
-    if (constrained) {
+    if (constrained && g.books(i)) {  // across ranks: each node counted once (grid.hpp)
       const double jx = m * dv[0] - dt * g.force_x[i];
       const double jy = m * dv[1] - dt * g.force_y[i];
       // Energy this node adds beyond the work identity: the kinetic energy the particles gain
@@ -113,13 +113,11 @@ void advance_nodes(Simulation& sim) {
       acc[3] += std::hypot(jx, jy);
     }
   });
-  if (sim.books_node_terms()) {
-    sim.ledger["boundary_work"] += sums[0];
-    sim.ledger["boundary_impulse_x"] += sums[1];
-    sim.ledger["boundary_impulse_y"] += sums[2];
-    sim.ledger["boundary_impulse_magnitude"] += sums[3];
-    sim.ledger["friction_work"] += sums[4];
-  }
+  sim.ledger["boundary_work"] += sums[0];
+  sim.ledger["boundary_impulse_x"] += sums[1];
+  sim.ledger["boundary_impulse_y"] += sums[2];
+  sim.ledger["boundary_impulse_magnitude"] += sums[3];
+  sim.ledger["friction_work"] += sums[4];
   for (int s = 0; s < 4; ++s)
     if (sim.boundaries[s].kind == scene::BoundaryKind::Piston) sim.piston_offset[s] += dt * sim.boundaries[s].velocity;
 }

@@ -66,6 +66,10 @@ template <int F>
 void sum_over_ranks(const Grid& g, const std::array<double*, F>& targets, std::vector<double>& buffer) {
   const Communicator& comm = g.communicator();
   if (!comm.distributed()) return;
+  if (g.windows.ready()) {  // the halo sums (grid/node_windows.hpp)
+    g.windows.combine(comm, targets.data(), F, false, buffer);
+    return;
+  }
   std::size_t length = 0;
   for (const auto& r : g.active()) length += r.end - r.begin;
   buffer.resize(length * F);
@@ -129,8 +133,13 @@ template <class Kernel>
 void scatter_max_to_nodes(std::size_t particles, const Grid& g, double* target, std::vector<double>& buffer,
                           Kernel&& kernel) {
   scatter_max_to_nodes(particles, g.node_count(), g.active(), target, buffer, kernel);
-  if (g.communicator().distributed())
-    for (const auto& r : g.active()) g.communicator().max(std::span<double>(target + r.begin, r.end - r.begin));
+  if (!g.communicator().distributed()) return;
+  if (g.windows.ready()) {
+    double* const targets[1] = {target};
+    g.windows.combine(g.communicator(), targets, 1, true, buffer);
+    return;
+  }
+  for (const auto& r : g.active()) g.communicator().max(std::span<double>(target + r.begin, r.end - r.begin));
 }
 
 /// The scatters on every node of an array of `nodes` (no grid: the helpers' own tests).

@@ -103,6 +103,34 @@ inline bool finish_stencil(const FoldSides& f, int cells, CacheRow r) {
 
 }  // namespace
 
+namespace {
+
+/// A distributed run: the box of node columns and rows each field's stencils cover on this
+/// rank (padded to 3 nodes, as the walks pad them), shared with every rank (grid/node_windows.hpp).
+void note_windows(Simulation& sim) {
+  Grid& g = sim.grid;
+  const auto& sc = sim.shape;
+  const std::size_t n = sim.particles.size();
+  const int rows = g.rows();
+  std::vector<NodeBox> boxes(static_cast<std::size_t>(g.fields()));
+#pragma omp parallel
+  {
+    std::vector<NodeBox> mine(boxes.size());
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      const int c0 = sc.first_i[p] + Grid::kGhost, row = sc.first_j[p] + Grid::kGhost;  // the row holds the layer
+      const int r0 = row % rows;
+      auto& box = mine[static_cast<std::size_t>(row / rows)];
+      box = box.join({c0, c0 + std::max<int>(sc.count_i[p], 3) - 1, r0, r0 + std::max<int>(sc.count_j[p], 3) - 1});
+    }
+#pragma omp critical
+    for (std::size_t f = 0; f < boxes.size(); ++f) boxes[f] = boxes[f].join(mine[f]);
+  }
+  g.windows.update(g.communicator(), boxes, g.stride(), rows);
+}
+
+}  // namespace
+
 void locate_particles(Simulation& sim) {
   auto& ps = sim.particles;
   auto& sc = sim.shape;
@@ -170,6 +198,7 @@ void locate_particles(Simulation& sim) {
        << ps.x[p] << ", " << ps.y[p] << ") cm";
     return os.str();
   });
+  if (g.communicator().distributed()) note_windows(sim);
 }
 
 void project_to_grid(Simulation& sim) {

@@ -105,11 +105,11 @@ class BodyForceProcess final : public Process {
     // The constrained half-step velocities of advance_nodes: a wall's normal component is zero,
     // so the body force does no work through it (the wall's reaction takes that part).
     const auto sums = parallel_sums_active<3>(g, [&](std::size_t i, std::array<double, 3>& acc) {
+      if (!g.books(i)) return;  // across ranks: another rank counts this node (grid.hpp)
       acc[0] += node_x_[i] * g.half_x[i] + node_y_[i] * g.half_y[i];
       acc[1] += node_x_[i];
       acc[2] += node_y_[i];
     });
-    if (!sim.books_node_terms()) return;
     sim.ledger["body_force_work"] += sim.dt * sums[0];
     sim.ledger["body_force_impulse_x"] += sim.dt * sums[1];
     sim.ledger["body_force_impulse_y"] += sim.dt * sums[2];

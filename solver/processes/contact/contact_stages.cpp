@@ -317,13 +317,19 @@ void resolve_contact(Simulation& sim) {
   const LayerSpans spans(g);
   find_interface_normals(g, spans);
   if (c.gap_check) scatter_contact_fronts(sim);
-  const auto sums =
-      parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) { correct_node(g, c, spans, i, acc); });
-  if (sim.books_node_terms()) {
-    sim.ledger["contact_work"] += sums[0];
-    sim.ledger["contact_impulse_residual"] += sums[1];
-  }
-  sim.contact_nodes = static_cast<long>(sums[2]);
+  // Across ranks every rank corrects every node it holds, and each node's totals are counted
+  // once (grid.hpp, books).
+  const bool distributed = g.communicator().distributed();
+  const auto sums = parallel_sums<3>(c.layer, [&](std::size_t i, std::array<double, 3>& acc) {
+    if (!distributed) return correct_node(g, c, spans, i, acc);
+    std::array<double, 3> node{};
+    correct_node(g, c, spans, i, node);
+    if (g.books(i))
+      for (int k = 0; k < 3; ++k) acc[k] += node[k];
+  });
+  sim.ledger["contact_work"] += sums[0];
+  sim.ledger["contact_impulse_residual"] += sums[1];
+  sim.contact_nodes = g.communicator().sum(static_cast<long>(sums[2]));
 }
 
 void contact_heating(Simulation& sim) {

@@ -88,14 +88,14 @@ void reproject_half_step(Simulation& sim, std::vector<double>& px, std::vector<d
         *half[a] = hat[a];
       }
     }
-    if (in_contact) acc[2] += node;
+    if (!g.books(i)) {  // across ranks: another rank counts this node (grid.hpp)
+    } else if (in_contact) acc[2] += node;
     else if (held[0] || held[1]) acc[0] += node, acc[1] += friction ? node : 0.0;
     if (in_contact && sim.settings.contact_heat_to_internal)
       for (int f = 0; f < fields; ++f)
         if ((g.contact_touching[i] >> f) & 1u)
           g.contact_heat[i + static_cast<std::size_t>(f) * layer] -= node / g.contact_mass[i];
   });
-  if (!sim.books_node_terms()) return;
   sim.ledger["boundary_work"] += sums[0];
   sim.ledger["friction_work"] += sums[1];
   sim.ledger["contact_work"] += sums[2];

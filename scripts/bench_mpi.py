@@ -1,0 +1,92 @@
+"""Strong and weak scaling of the MPI build against threads (scripts/bench_mpi).
+
+Each configuration runs `run.max_steps` steps (`--steps`) with output only at the end; the
+time per step is the run's wall_seconds / steps (summary.json), so set-up and the final
+snapshot count, as a user would see them. Configurations are interleaved, `--repeats` times,
+and the fastest of each is kept (this machine's speed drifts: compare within one call only).
+
+- strong: the scene as it is; 1 rank x 1 thread (the reference), 1 x 2 threads, 2 ranks x 1;
+- weak: grid.cell / sqrt(2) (about twice the particles) on 2 ranks x 1 against the scene on
+  1 rank x 1: efficiency = (time per step per particle, 1 rank) / (the same, 2 ranks) x 2 / 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+SERIAL = REPO / "build/bin/inchm"
+MPI = REPO / "build-mpi/bin/inchm"
+DEFAULT_SCENES = ["validation/taylor_bar/taylor_copper.toml", "validation/efp/efp_4.0.toml"]
+
+
+def cell_of(scene: Path) -> str:
+    text = scene.read_text()
+    m = re.search(r'^\s*cell\s*=\s*"?([0-9.eE+-]+)\s*(cm)?"?', text, re.M)
+    if not m:
+        raise SystemExit(f"{scene}: no grid.cell found")
+    return m.group(1)
+
+
+def run(scene, out: Path, ranks: int, threads: int, steps: int, sets=()):
+    cmd = [str(SERIAL if ranks == 0 else MPI), "run", str(scene), "--out", str(out), "--threads", str(threads),
+           "--quiet", "--set", f"run.max_steps={steps}"]
+    for s in sets:
+        cmd += ["--set", s]
+    if ranks > 0:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(ranks)] + cmd
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    r = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-3000:]}")
+    s = json.loads((out / "summary.json").read_text())
+    comm = s.get("decomposition", {}).get("communication_seconds", 0.0)
+    return {"wall": s["wall_seconds"], "steps": s["steps"], "particles": s["particles"], "comm": comm,
+            "memory": s["peak_memory_bytes"]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenes", nargs="*", default=DEFAULT_SCENES)
+    ap.add_argument("--steps", type=int, default=60)
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--out", default=str(REPO / "out/bench_mpi"))
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    rows = []
+    for scene in map(Path, args.scenes):
+        finer = f"grid.cell={float(cell_of(REPO / scene)) / math.sqrt(2):.6g} cm"
+        configs = {"serial 1 thread": (0, 1, []), "serial 2 threads": (0, 2, []), "2 ranks x 1 thread": (2, 1, []),
+                   "2 ranks x 1 thread, 2x particles": (2, 1, [finer]), "serial 1 thread, 2x particles": (0, 1, [finer])}
+        best = {}
+        for rep in range(args.repeats):
+            for name, (ranks, threads, sets) in configs.items():
+                r = run(scene, out / scene.stem / f"{len(best)}_{rep}_{name.replace(' ', '_')}", ranks, threads,
+                        args.steps, sets)
+                per_step = r["wall"] / max(r["steps"], 1)
+                if name not in best or per_step < best[name]["per_step"]:
+                    best[name] = dict(r, per_step=per_step)
+        ref = best["serial 1 thread"]
+        for name, r in best.items():
+            work = r["particles"] / ref["particles"]
+            speedup = ref["per_step"] * work / r["per_step"]
+            rows.append((scene.stem, name, r["particles"], r["per_step"] * 1e3, speedup, r["comm"] / max(r["steps"], 1) * 1e3,
+                         r["memory"] / 1e6))
+    print("| scene | configuration | particles | ms / step | speed-up per particle vs 1 thread | communication ms / step | peak memory MB (largest rank) |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for row in rows:
+        print(f"| {row[0]} | {row[1]} | {row[2]} | {row[3]:.1f} | {row[4]:.2f} | {row[5]:.1f} | {row[6]:.0f} |")
+    (out / "bench_mpi.json").parent.mkdir(parents=True, exist_ok=True)
+    (out / "bench_mpi.json").write_text(json.dumps(rows, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

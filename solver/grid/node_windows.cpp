@@ -1,0 +1,108 @@
+#include "grid/node_windows.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "core/communicator.hpp"
+
+namespace inchm {
+
+NodeBox NodeBox::meet(const NodeBox& o) const {
+  return {std::max(c0, o.c0), std::min(c1, o.c1), std::max(r0, o.r0), std::min(r1, o.r1)};
+}
+
+NodeBox NodeBox::grown(int m, int columns, int rows) const {
+  if (empty()) return *this;
+  return {std::max(c0 - m, 0), std::min(c1 + m, columns - 1), std::max(r0 - m, 0), std::min(r1 + m, rows - 1)};
+}
+
+NodeBox NodeBox::join(const NodeBox& o) const {
+  if (empty()) return o;
+  if (o.empty()) return *this;
+  return {std::min(c0, o.c0), std::max(c1, o.c1), std::min(r0, o.r0), std::max(r1, o.r1)};
+}
+
+void NodeWindows::update(const Communicator& comm, std::span<const NodeBox> mine, int columns, int rows) {
+  ranks_ = comm.size();
+  rank_ = comm.rank();
+  fields_ = static_cast<int>(mine.size());
+  columns_ = columns;
+  rows_ = rows;
+  std::vector<std::int32_t> flat;
+  flat.reserve(4 * mine.size());
+  for (const auto& b : mine) flat.insert(flat.end(), {b.c0, b.c1, b.r0, b.r1});
+  const std::vector<std::int32_t> all = comm.all_gather(std::span<const std::int32_t>(flat));
+  touched_.resize(all.size() / 4);
+  for (std::size_t k = 0; k < touched_.size(); ++k) touched_[k] = {all[4 * k], all[4 * k + 1], all[4 * k + 2], all[4 * k + 3]};
+  reach_.assign(static_cast<std::size_t>(ranks_), NodeBox{});
+  need_.resize(static_cast<std::size_t>(ranks_));
+  for (int q = 0; q < ranks_; ++q) {
+    for (int f = 0; f < fields_; ++f) reach_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].join(touched(q, f));
+    need_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].grown(kMargin, columns_, rows_);
+  }
+}
+
+bool NodeWindows::books(std::size_t index) const {
+  const std::size_t in_layer = index % (static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_));
+  const int c = static_cast<int>(in_layer % static_cast<std::size_t>(columns_));
+  const int r = static_cast<int>(in_layer / static_cast<std::size_t>(columns_));
+  for (int q = 0; q < ranks_; ++q)
+    if (reach(q).holds(c, r)) return q == rank_;
+  return false;  // no rank's particles reach it: nothing to count
+}
+
+void NodeWindows::combine(const Communicator& comm, double* const* targets, int count, bool maximum,
+                          std::vector<double>& buffer) const {
+  std::vector<double>& result = result_;
+  const std::size_t layer = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
+  auto at = [&](int f, int c, int r) {
+    return static_cast<std::size_t>(f) * layer + static_cast<std::size_t>(r) * static_cast<std::size_t>(columns_) +
+           static_cast<std::size_t>(c);
+  };
+  // This rank's partials on what every other rank needs, arrays then fields then rows.
+  std::vector<std::vector<double>> send(static_cast<std::size_t>(ranks_));
+  for (int q = 0; q < ranks_; ++q) {
+    if (q == rank_) continue;
+    auto& out = send[static_cast<std::size_t>(q)];
+    for (int t = 0; t < count; ++t)
+      for (int f = 0; f < fields_; ++f) {
+        const NodeBox s = touched(rank_, f).meet(need(q));
+        for (int r = s.r0; r <= s.r1; ++r)
+          for (int c = s.c0; c <= s.c1; ++c) out.push_back(targets[t][at(f, c, r)]);
+      }
+  }
+  buffer = comm.exchange(send);
+  // Every rank's partials on this rank's need window, added in rank order.
+  const NodeBox need_box = need(rank_);
+  const std::size_t width = static_cast<std::size_t>(need_box.c1 - need_box.c0 + 1);
+  const std::size_t area = static_cast<std::size_t>(need_box.size());
+  const double none = maximum ? -std::numeric_limits<double>::infinity() : 0.0;
+  result.assign(area * static_cast<std::size_t>(count) * static_cast<std::size_t>(fields_), none);
+  auto slot = [&](int t, int f, int c, int r) {
+    return (static_cast<std::size_t>(t) * static_cast<std::size_t>(fields_) + static_cast<std::size_t>(f)) * area +
+           static_cast<std::size_t>(r - need_box.r0) * width + static_cast<std::size_t>(c - need_box.c0);
+  };
+  std::size_t from = 0;
+  for (int q = 0; q < ranks_; ++q)
+    for (int t = 0; t < count; ++t)
+      for (int f = 0; f < fields_; ++f) {
+        const NodeBox s = touched(q, f).meet(need_box);
+        for (int r = s.r0; r <= s.r1; ++r)
+          for (int c = s.c0; c <= s.c1; ++c) {
+            const double v = q == rank_ ? targets[t][at(f, c, r)] : buffer[from++];
+            double& x = result[slot(t, f, c, r)];
+            x = maximum ? std::max(x, v) : x + v;
+          }
+      }
+  if (need_box.empty()) return;
+  for (int t = 0; t < count; ++t)
+    for (int f = 0; f < fields_; ++f)
+      for (int r = need_box.r0; r <= need_box.r1; ++r)
+        for (int c = need_box.c0; c <= need_box.c1; ++c) {
+          const double v = result[slot(t, f, c, r)];
+          if (maximum && v == none) continue;
+          targets[t][at(f, c, r)] = v;
+        }
+}
+
+}  // namespace inchm
