@@ -6,15 +6,15 @@ snapshot count, as a user would see them. Configurations are interleaved, `--rep
 and the fastest of each is kept (this machine's speed drifts: compare within one call only).
 
 - strong: the scene as it is; 1 rank x 1 thread (the reference), 1 x 2 threads, 2 ranks x 1;
-- weak: grid.cell / sqrt(2) (about twice the particles) on 2 ranks x 1 against the scene on
-  1 rank x 1: efficiency = (time per step per particle, 1 rank) / (the same, 2 ranks) x 2 / 2.
+- weak: 3 x 3 particles per cell instead of 2 x 2 (2.25 times the particles, the same grid and
+  time step) on 2 ranks x 1, against the scene on 1 rank x 1 and against the same on 1 rank:
+  the efficiency is (time per step, 1 rank, scene) x 2.25 / 2 / (time per step, 2 ranks, 2.25x).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import re
 import subprocess
@@ -27,12 +27,10 @@ MPI = REPO / "build-mpi/bin/inchm"
 DEFAULT_SCENES = ["validation/taylor_bar/taylor_copper.toml", "validation/efp/efp_4.0.toml"]
 
 
-def cell_of(scene: Path) -> str:
-    text = scene.read_text()
-    m = re.search(r'^\s*cell\s*=\s*"?([0-9.eE+-]+)\s*(cm)?"?', text, re.M)
-    if not m:
-        raise SystemExit(f"{scene}: no grid.cell found")
-    return m.group(1)
+def denser(scene: Path) -> list:
+    """--set values for 3 x 3 particles per cell in every body of the scene."""
+    bodies = len(re.findall(r"^\[\[bodies\]\]", scene.read_text(), re.M))
+    return [f"bodies.{b}.particles_per_cell=3" for b in range(bodies)]
 
 
 def run(scene, out: Path, ranks: int, threads: int, steps: int, sets=()):
@@ -62,9 +60,11 @@ def main(argv=None) -> int:
     out = Path(args.out)
     rows = []
     for scene in map(Path, args.scenes):
-        finer = f"grid.cell={float(cell_of(REPO / scene)) / math.sqrt(2):.6g} cm"
+        finer = denser(REPO / scene)
         configs = {"serial 1 thread": (0, 1, []), "serial 2 threads": (0, 2, []), "2 ranks x 1 thread": (2, 1, []),
-                   "2 ranks x 1 thread, 2x particles": (2, 1, [finer]), "serial 1 thread, 2x particles": (0, 1, [finer])}
+                   "2 ranks x 1 thread, 2.25x particles": (2, 1, finer),
+                   "serial 2 threads, 2.25x particles": (0, 2, finer),
+                   "serial 1 thread, 2.25x particles": (0, 1, finer)}
         best = {}
         for rep in range(args.repeats):
             for name, (ranks, threads, sets) in configs.items():

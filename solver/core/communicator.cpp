@@ -39,30 +39,41 @@ void allreduce(std::intptr_t h, std::span<T> v, MPI_Op op) {
 }
 
 template <class T>
-std::vector<T> all_gather_impl(std::intptr_t h, int size, std::span<const T> values, std::vector<int>* counts_out) {
+void all_gather_impl(std::intptr_t h, int size, std::span<const T> values, std::vector<T>& all,
+                     std::vector<int>* counts_out) {
   const int mine = static_cast<int>(values.size());
   std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
   MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_of(h));
   std::exclusive_scan(counts.begin(), counts.end(), offsets.begin(), 0);
-  std::vector<T> all(static_cast<std::size_t>(offsets.back() + counts.back()));
+  all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
   MPI_Allgatherv(values.data(), mine, type_of<T>(), all.data(), counts.data(), offsets.data(), type_of<T>(),
                  comm_of(h));
   if (counts_out) *counts_out = counts;
+}
+template <class T>
+std::vector<T> all_gather_impl(std::intptr_t h, int size, std::span<const T> values, std::vector<int>* counts_out) {
+  std::vector<T> all;
+  all_gather_impl(h, size, values, all, counts_out);
   return all;
 }
 
 template <class T>
-std::vector<T> gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> values) {
+void gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> values, std::vector<T>& all) {
   const int mine = static_cast<int>(values.size());
   std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
   MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_of(h));
-  std::vector<T> all;
+  all.clear();
   if (rank == 0) {
     std::exclusive_scan(counts.begin(), counts.end(), offsets.begin(), 0);
     all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
   }
   MPI_Gatherv(values.data(), mine, type_of<T>(), all.data(), counts.data(), offsets.data(), type_of<T>(), 0,
               comm_of(h));
+}
+template <class T>
+std::vector<T> gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> values) {
+  std::vector<T> all;
+  gather_root_impl(h, rank, size, values, all);
   return all;
 }
 
@@ -146,6 +157,35 @@ std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t>
   }
   return all_gather_impl(handle_, size_, v, counts);
 }
+void Communicator::all_gather(std::span<const double> v, std::vector<double>& out, std::vector<int>* counts) const {
+  if (!distributed()) {
+    if (counts) *counts = {static_cast<int>(v.size())};
+    out.assign(v.begin(), v.end());
+    return;
+  }
+  const Timed timed(*this);
+  all_gather_impl(handle_, size_, v, out, counts);
+}
+void Communicator::all_gather(std::span<const std::int32_t> v, std::vector<std::int32_t>& out,
+                              std::vector<int>* counts) const {
+  if (!distributed()) {
+    if (counts) *counts = {static_cast<int>(v.size())};
+    out.assign(v.begin(), v.end());
+    return;
+  }
+  const Timed timed(*this);
+  all_gather_impl(handle_, size_, v, out, counts);
+}
+void Communicator::gather_to_root(std::span<const double> v, std::vector<double>& out) const {
+  if (!distributed()) return out.assign(v.begin(), v.end());
+  const Timed timed(*this);
+  gather_root_impl(handle_, rank_, size_, v, out);
+}
+void Communicator::gather_to_root(std::span<const std::int32_t> v, std::vector<std::int32_t>& out) const {
+  if (!distributed()) return out.assign(v.begin(), v.end());
+  const Timed timed(*this);
+  gather_root_impl(handle_, rank_, size_, v, out);
+}
 std::vector<double> Communicator::gather_to_root(std::span<const double> v) const {
   const Timed timed(*this);
   if (!distributed()) return {v.begin(), v.end()};
@@ -218,6 +258,21 @@ std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t>
   return {v.begin(), v.end()};
 }
 std::vector<double> Communicator::gather_to_root(std::span<const double> v) const { return {v.begin(), v.end()}; }
+void Communicator::all_gather(std::span<const double> v, std::vector<double>& out, std::vector<int>* counts) const {
+  if (counts) *counts = {static_cast<int>(v.size())};
+  out.assign(v.begin(), v.end());
+}
+void Communicator::all_gather(std::span<const std::int32_t> v, std::vector<std::int32_t>& out,
+                              std::vector<int>* counts) const {
+  if (counts) *counts = {static_cast<int>(v.size())};
+  out.assign(v.begin(), v.end());
+}
+void Communicator::gather_to_root(std::span<const double> v, std::vector<double>& out) const {
+  out.assign(v.begin(), v.end());
+}
+void Communicator::gather_to_root(std::span<const std::int32_t> v, std::vector<std::int32_t>& out) const {
+  out.assign(v.begin(), v.end());
+}
 std::vector<std::int32_t> Communicator::gather_to_root(std::span<const std::int32_t> v) const {
   return {v.begin(), v.end()};
 }

@@ -54,9 +54,15 @@ class Communicator {
   /// each rank's length.
   std::vector<double> all_gather(std::span<const double> values, std::vector<int>* counts = nullptr) const;
   std::vector<std::int32_t> all_gather(std::span<const std::int32_t> values, std::vector<int>* counts = nullptr) const;
+  /// The same into `out` (its capacity kept from call to call: no allocation once it has the size).
+  void all_gather(std::span<const double> values, std::vector<double>& out, std::vector<int>* counts = nullptr) const;
+  void all_gather(std::span<const std::int32_t> values, std::vector<std::int32_t>& out,
+                  std::vector<int>* counts = nullptr) const;
   /// The same on the root only (empty elsewhere).
   std::vector<double> gather_to_root(std::span<const double> values) const;
   std::vector<std::int32_t> gather_to_root(std::span<const std::int32_t> values) const;
+  void gather_to_root(std::span<const double> values, std::vector<double>& out) const;
+  void gather_to_root(std::span<const std::int32_t> values, std::vector<std::int32_t>& out) const;
   /// Root's string on every rank.
   std::string broadcast(const std::string& text) const;
   /// The first non-empty `text` in rank order, on every rank ("" when all are empty).

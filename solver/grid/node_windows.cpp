@@ -33,11 +33,13 @@ void NodeWindows::update(const Communicator& comm, std::span<const NodeBox> mine
   for (const auto& b : mine) flat.insert(flat.end(), {b.c0, b.c1, b.r0, b.r1});
   const std::vector<std::int32_t> all = comm.all_gather(std::span<const std::int32_t>(flat));
   touched_.resize(all.size() / 4);
-  for (std::size_t k = 0; k < touched_.size(); ++k) touched_[k] = {all[4 * k], all[4 * k + 1], all[4 * k + 2], all[4 * k + 3]};
+  for (std::size_t k = 0; k < touched_.size(); ++k)
+    touched_[k] = {all[4 * k], all[4 * k + 1], all[4 * k + 2], all[4 * k + 3]};
   reach_.assign(static_cast<std::size_t>(ranks_), NodeBox{});
   need_.resize(static_cast<std::size_t>(ranks_));
   for (int q = 0; q < ranks_; ++q) {
-    for (int f = 0; f < fields_; ++f) reach_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].join(touched(q, f));
+    for (int f = 0; f < fields_; ++f)
+      reach_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].join(touched(q, f));
     need_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].grown(kMargin, columns_, rows_);
   }
 }
@@ -72,21 +74,40 @@ void NodeWindows::combine(const Communicator& comm, double* const* targets, int 
       }
   }
   buffer = comm.exchange(send);
-  // Every rank's partials on this rank's need window, added in rank order.
+  // Only nodes another rank reached need completing: per field, the box over every other
+  // rank's touched nodes inside this rank's need box. There every rank's partials are added in
+  // rank order; elsewhere the node holds this rank's own sum already, or zero (nobody reached it).
   const NodeBox need_box = need(rank_);
-  const std::size_t width = static_cast<std::size_t>(need_box.c1 - need_box.c0 + 1);
-  const std::size_t area = static_cast<std::size_t>(need_box.size());
+  std::vector<NodeBox>& others = others_;
+  others.assign(static_cast<std::size_t>(fields_), NodeBox{});
+  std::size_t total = 0;
+  for (int f = 0; f < fields_; ++f) {
+    for (int q = 0; q < ranks_; ++q)
+      if (q != rank_)
+        others[static_cast<std::size_t>(f)] = others[static_cast<std::size_t>(f)].join(touched(q, f).meet(need_box));
+    total += static_cast<std::size_t>(others[static_cast<std::size_t>(f)].size());
+  }
+  std::vector<std::size_t>& start = start_;
+  start.assign(static_cast<std::size_t>(fields_) + 1, 0);
+  for (int f = 0; f < fields_; ++f)
+    start[static_cast<std::size_t>(f) + 1] =
+        start[static_cast<std::size_t>(f)] + static_cast<std::size_t>(others[static_cast<std::size_t>(f)].size());
   const double none = maximum ? -std::numeric_limits<double>::infinity() : 0.0;
-  result.assign(area * static_cast<std::size_t>(count) * static_cast<std::size_t>(fields_), none);
+  result.assign(total * static_cast<std::size_t>(count), none);
   auto slot = [&](int t, int f, int c, int r) {
-    return (static_cast<std::size_t>(t) * static_cast<std::size_t>(fields_) + static_cast<std::size_t>(f)) * area +
-           static_cast<std::size_t>(r - need_box.r0) * width + static_cast<std::size_t>(c - need_box.c0);
+    const NodeBox& u = others[static_cast<std::size_t>(f)];
+    return static_cast<std::size_t>(t) * total + start[static_cast<std::size_t>(f)] +
+           static_cast<std::size_t>(r - u.r0) * static_cast<std::size_t>(u.c1 - u.c0 + 1) +
+           static_cast<std::size_t>(c - u.c0);
   };
   std::size_t from = 0;
   for (int q = 0; q < ranks_; ++q)
     for (int t = 0; t < count; ++t)
       for (int f = 0; f < fields_; ++f) {
-        const NodeBox s = touched(q, f).meet(need_box);
+        const NodeBox& u = others[static_cast<std::size_t>(f)];
+        // Another rank's message covers its touched nodes in the need box (inside u); this
+        // rank's own partials count where they fall inside u.
+        const NodeBox s = q == rank_ ? touched(q, f).meet(u) : touched(q, f).meet(need_box);
         for (int r = s.r0; r <= s.r1; ++r)
           for (int c = s.c0; c <= s.c1; ++c) {
             const double v = q == rank_ ? targets[t][at(f, c, r)] : buffer[from++];
@@ -94,15 +115,16 @@ void NodeWindows::combine(const Communicator& comm, double* const* targets, int 
             x = maximum ? std::max(x, v) : x + v;
           }
       }
-  if (need_box.empty()) return;
   for (int t = 0; t < count; ++t)
-    for (int f = 0; f < fields_; ++f)
-      for (int r = need_box.r0; r <= need_box.r1; ++r)
-        for (int c = need_box.c0; c <= need_box.c1; ++c) {
+    for (int f = 0; f < fields_; ++f) {
+      const NodeBox& u = others[static_cast<std::size_t>(f)];
+      for (int r = u.r0; r <= u.r1; ++r)
+        for (int c = u.c0; c <= u.c1; ++c) {
           const double v = result[slot(t, f, c, r)];
           if (maximum && v == none) continue;
           targets[t][at(f, c, r)] = v;
         }
+    }
 }
 
 }  // namespace inchm

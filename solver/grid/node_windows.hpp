@@ -67,7 +67,10 @@ class NodeWindows {
  private:
   int ranks_ = 0, rank_ = 0, fields_ = 1, columns_ = 0, rows_ = 0;
   std::vector<NodeBox> touched_, reach_, need_;
-  mutable std::vector<double> result_;  ///< combine's sums on the need window, kept between calls
+  // combine's scratch, kept between calls: the sums, and per field the box of nodes to complete.
+  mutable std::vector<double> result_;
+  mutable std::vector<NodeBox> others_;
+  mutable std::vector<std::size_t> start_;
 };
 
 }  // namespace inchm

@@ -267,7 +267,7 @@ class TimeLoop {
  private:
   Decomposition blocks_;
   long balance_interval_;
-  ParticleStore gathered_;  ///< the monitors' view of every rank's particles, kept between steps
+  GatherScratch gathered_;  ///< the monitors' view of every rank's particles, kept between steps
   long rebalances_ = 0;
   long migrated_ = 0;
 
@@ -520,7 +520,7 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   if (!restart) base = baseline_of(sim);
   // An MPI run: every rank made every particle (the same baseline); each keeps its block's.
   Decomposition blocks;
-  ParticleStore gathered;  // the monitors' view of every rank's particles (sim/gather.hpp)
+  GatherScratch gathered;  // the monitors' view of every rank's particles (sim/gather.hpp)
   if (options.comm.distributed()) {
     blocks = balanced_blocks(sim, options.comm.size());
     keep_own_particles(sim, blocks, options.comm.rank());

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <numeric>
 #include <span>
+#include <stdexcept>
 
 #include "sim/simulation.hpp"
 
@@ -46,62 +47,75 @@ void swap_contents(ParticleStore& a, ParticleStore& b) {
   a.field.swap(b.field);
 }
 
-void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere, std::vector<std::size_t>* where,
+void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everywhere, std::vector<std::size_t>* where,
                       Gathered which) {
   const Communicator& comm = sim.comm();
   auto& ps = const_cast<ParticleStore&>(sim.particles);  // read only: for_each_real_field is not const
+  ParticleStore& out = scratch.store;
   const std::size_t n = ps.size();
   const auto sent = carried_fields(ps, which);
   const std::size_t real_fields = sent.size();
   const std::size_t int_fields = ps.has_fields ? 3 : 2;
-  std::vector<double> reals;
-  reals.reserve(n * real_fields);
-  std::vector<std::int32_t> ints;
-  ints.reserve(n * int_fields);
+  auto& reals = scratch.reals;
+  auto& ints = scratch.ints;
+  reals.resize(n * real_fields);
+  ints.resize(n * int_fields);
   for (std::size_t p = 0; p < n; ++p) {
-    for (const auto* f : sent) reals.push_back((*f)[p]);
-    ints.push_back(ps.id[p]);
-    ints.push_back(ps.material[p]);
-    if (ps.has_fields) ints.push_back(ps.field[p]);
+    for (std::size_t k = 0; k < real_fields; ++k) reals[p * real_fields + k] = (*sent[k])[p];
+    ints[p * int_fields] = ps.id[p];
+    ints[p * int_fields + 1] = ps.material[p];
+    if (ps.has_fields) ints[p * int_fields + 2] = ps.field[p];
   }
-  std::vector<int> counts;
-  const std::vector<double> all_reals = everywhere ? comm.all_gather(std::span<const double>(reals))
-                                                   : comm.gather_to_root(std::span<const double>(reals));
-  const std::vector<std::int32_t> all_ints = everywhere ? comm.all_gather(std::span<const std::int32_t>(ints), &counts)
-                                                        : comm.gather_to_root(std::span<const std::int32_t>(ints));
+  auto& all_reals = scratch.all_reals;
+  auto& all_ints = scratch.all_ints;
+  if (everywhere) {
+    comm.all_gather(std::span<const double>(reals), all_reals);
+    comm.all_gather(std::span<const std::int32_t>(ints), all_ints, &scratch.counts);
+  } else {
+    comm.gather_to_root(std::span<const double>(reals), all_reals);
+    comm.gather_to_root(std::span<const std::int32_t>(ints), all_ints);
+  }
   const std::size_t total = all_ints.size() / int_fields;
-  std::vector<std::size_t> order(total);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return all_ints[a * int_fields] < all_ints[b * int_fields]; });
+  // Ids are unique and dense (seeding numbers them 0.., splitting continues after the largest):
+  // a table by id orders them in O(N + largest id), no comparison sort.
+  std::int32_t largest = -1;
+  for (std::size_t q = 0; q < total; ++q) largest = std::max(largest, all_ints[q * int_fields]);
+  auto& slot_of_id = scratch.slot_of_id;
+  slot_of_id.assign(static_cast<std::size_t>(largest) + 1, -1);
+  for (std::size_t q = 0; q < total; ++q)
+    slot_of_id[static_cast<std::size_t>(all_ints[q * int_fields])] = static_cast<std::int64_t>(q);
+  auto& order = scratch.order;
+  order.clear();
+  for (auto& q : slot_of_id) {
+    if (q < 0) continue;
+    order.push_back(static_cast<std::size_t>(q));
+    q = static_cast<std::int64_t>(order.size() - 1);  // from here on: the id's place in the store
+  }
+  if (order.size() != total) throw std::logic_error("gather_particles: particle ids are not unique");
+  const bool resized = out.size() != total;
   shape_like(ps, out, total);
-  if (which != Gathered::All)
+  // The fields not carried are NaN (set when the store is sized; nothing writes them after).
+  if (which != Gathered::All && resized)
     out.for_each_real_field([&](std::vector<double>& f) { std::fill(f.begin(), f.end(), std::nan("")); });
   const auto received = carried_fields(out, which);
-  for (std::size_t k = 0; k < received.size(); ++k) {
-    auto& f = *received[k];
-    for (std::size_t q = 0; q < total; ++q) f[q] = all_reals[order[q] * real_fields + k];
-  }
   for (std::size_t q = 0; q < total; ++q) {
-    out.id[q] = all_ints[order[q] * int_fields];
-    out.material[q] = all_ints[order[q] * int_fields + 1];
-    if (ps.has_fields) out.field[q] = all_ints[order[q] * int_fields + 2];
+    const std::size_t from = order[q];
+    for (std::size_t k = 0; k < real_fields; ++k) (*received[k])[q] = all_reals[from * real_fields + k];
+    out.id[q] = all_ints[from * int_fields];
+    out.material[q] = all_ints[from * int_fields + 1];
+    if (ps.has_fields) out.field[q] = all_ints[from * int_fields + 2];
   }
   if (where && everywhere) {
-    std::size_t offset = 0;
-    for (int r = 0; r < comm.rank(); ++r)
-      offset += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]) / int_fields;
-    std::vector<std::size_t> slot(total);
-    for (std::size_t q = 0; q < total; ++q) slot[order[q]] = q;
     where->resize(n);
-    for (std::size_t p = 0; p < n; ++p) (*where)[p] = slot[offset + p];
+    for (std::size_t p = 0; p < n; ++p)
+      (*where)[p] = static_cast<std::size_t>(slot_of_id[static_cast<std::size_t>(ps.id[p])]);
   }
 }
 
-WholeParticles::WholeParticles(Simulation& sim, ParticleStore& scratch, bool everywhere, Gathered which)
-    : sim_(sim), own_(scratch) {
+WholeParticles::WholeParticles(Simulation& sim, GatherScratch& scratch, bool everywhere, Gathered which)
+    : sim_(sim), own_(scratch.store) {
   if (!sim.comm().distributed()) return;
-  gather_particles(sim, own_, everywhere, nullptr, which);
+  gather_particles(sim, scratch, everywhere, nullptr, which);
   here_ = everywhere || sim.comm().is_root();
   if (!here_) return;
   swap_contents(sim.particles, own_);  // own_ now holds this rank's particles

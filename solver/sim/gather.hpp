@@ -9,6 +9,7 @@
 /// distributed searches and the parallel writer of docs/mpi.md are what would remove it.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "particles/particle_store.hpp"
@@ -27,10 +28,21 @@ enum class Gathered {
   Pieces
 };
 
-/// Every rank's particles into `out`, ordered by id: on every rank (`everywhere`), or on the
-/// root only (`out` left empty elsewhere). `where`, with `everywhere`, gets for each of this
-/// rank's particles its index in `out`.
-void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere,
+/// A gather's store and buffers, kept by the caller from call to call (fresh ones cost 60 ms a
+/// call in page faults and zero-filling on 95 000 particles, measured).
+struct GatherScratch {
+  ParticleStore store;  ///< the gathered particles
+  std::vector<double> reals, all_reals;
+  std::vector<std::int32_t> ints, all_ints;
+  std::vector<std::int64_t> slot_of_id;
+  std::vector<std::size_t> order;
+  std::vector<int> counts;
+};
+
+/// Every rank's particles into `scratch.store`, ordered by id: on every rank (`everywhere`), or
+/// on the root only (empty elsewhere). `where`, with `everywhere`, gets for each of this rank's
+/// particles its index in the store.
+void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everywhere,
                       std::vector<std::size_t>* where = nullptr, Gathered which = Gathered::All);
 
 /// For the lifetime of this object, sim.particles holds every rank's particles (on every rank,
@@ -39,9 +51,8 @@ void gather_particles(const Simulation& sim, ParticleStore& out, bool everywhere
 /// their fields stay valid. Nothing happens on one rank.
 class WholeParticles {
  public:
-  /// `scratch`: the caller's store for the exchange, kept between calls (a fresh one each
-  /// time cost 60 ms a call in page faults on 95 000 particles, measured).
-  WholeParticles(Simulation& sim, ParticleStore& scratch, bool everywhere, Gathered which = Gathered::All);
+  /// `scratch`: the caller's, kept between calls.
+  WholeParticles(Simulation& sim, GatherScratch& scratch, bool everywhere, Gathered which = Gathered::All);
   ~WholeParticles();
   WholeParticles(const WholeParticles&) = delete;
   WholeParticles& operator=(const WholeParticles&) = delete;

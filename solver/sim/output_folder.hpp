@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "io/xdmf.hpp"
-#include "particles/particle_store.hpp"
 #include "sim/balance.hpp"
 #include "sim/diagnostics.hpp"
+#include "sim/gather.hpp"
 
 namespace inchm {
 
@@ -37,7 +37,7 @@ class OutputFolder {
   std::filesystem::path dir_;
   Simulation& sim_;
   bool writes_ = true;      ///< this rank writes the files (the root)
-  ParticleStore gathered_;  ///< every rank's particles at a snapshot (the root; kept between snapshots)
+  GatherScratch gathered_;  ///< every rank's particles at a snapshot (the root; kept between snapshots)
   std::ofstream history_, materials_;
   std::vector<io::XdmfEntry> xdmf_;
   std::string effective_scene_;  ///< stored in every snapshot: a restart checks what it changes

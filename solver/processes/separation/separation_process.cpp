@@ -173,8 +173,9 @@ class SeparationProcess final : public Process {
     // Across ranks: every rank searches all particles (ordered by id: the serial order) and
     // keeps its own particles' fields (sim/gather.hpp; the distributed search is not built).
     gather_particles(sim, whole_, true, &where_, Gathered::Pieces);
-    colour_pieces(sim, whole_, whole_.process_fields.at("body"));
-    for (std::size_t p = 0; p < sim.particles.size(); ++p) sim.particles.field[p] = whole_.field[where_[p]];
+    ParticleStore& all = whole_.store;
+    colour_pieces(sim, all, all.process_fields.at("body"));
+    for (std::size_t p = 0; p < sim.particles.size(); ++p) sim.particles.field[p] = all.field[where_[p]];
   }
 
   /// The fragments of the particles `ps` (of bodies `body`), each given a field in ps.field.
@@ -276,7 +277,7 @@ class SeparationProcess final : public Process {
   mutable NeighbourScratch neighbours_;
   mutable std::vector<std::int32_t> unit_of_, debris_of_body_, unit_label_, degree_, adjacent_, fill_;
   mutable std::vector<double> unit_mass_;
-  mutable ParticleStore whole_;  // a distributed run's particles of every rank, and where this rank's are in it
+  mutable GatherScratch whole_;  // a distributed run's particles of every rank, and where this rank's are in it
   mutable std::vector<std::size_t> where_;
 };
 
