@@ -50,12 +50,6 @@ void all_gather_impl(std::intptr_t h, int size, std::span<const T> values, std::
                  comm_of(h));
   if (counts_out) *counts_out = counts;
 }
-template <class T>
-std::vector<T> all_gather_impl(std::intptr_t h, int size, std::span<const T> values, std::vector<int>* counts_out) {
-  std::vector<T> all;
-  all_gather_impl(h, size, values, all, counts_out);
-  return all;
-}
 
 template <class T>
 void gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> values, std::vector<T>& all) {
@@ -69,12 +63,6 @@ void gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> va
   }
   MPI_Gatherv(values.data(), mine, type_of<T>(), all.data(), counts.data(), offsets.data(), type_of<T>(), 0,
               comm_of(h));
-}
-template <class T>
-std::vector<T> gather_root_impl(std::intptr_t h, int rank, int size, std::span<const T> values) {
-  std::vector<T> all;
-  gather_root_impl(h, rank, size, values, all);
-  return all;
 }
 
 template <class T>
@@ -141,61 +129,19 @@ long Communicator::exclusive_prefix(long count) const {
   MPI_Exscan(&count, &before, 1, MPI_LONG, MPI_SUM, comm_of(handle_));
   return rank_ == 0 ? 0 : before;
 }
-std::vector<double> Communicator::all_gather(std::span<const double> v, std::vector<int>* counts) const {
-  const Timed timed(*this);
-  if (!distributed()) {
-    if (counts) *counts = {static_cast<int>(v.size())};
-    return {v.begin(), v.end()};
-  }
-  return all_gather_impl(handle_, size_, v, counts);
-}
-std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t> v, std::vector<int>* counts) const {
-  const Timed timed(*this);
-  if (!distributed()) {
-    if (counts) *counts = {static_cast<int>(v.size())};
-    return {v.begin(), v.end()};
-  }
-  return all_gather_impl(handle_, size_, v, counts);
-}
-void Communicator::all_gather(std::span<const double> v, std::vector<double>& out, std::vector<int>* counts) const {
+template <class T>
+void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::vector<int>* counts,
+                               bool everywhere) const {
   if (!distributed()) {
     if (counts) *counts = {static_cast<int>(v.size())};
     out.assign(v.begin(), v.end());
     return;
   }
   const Timed timed(*this);
-  all_gather_impl(handle_, size_, v, out, counts);
+  if (everywhere) all_gather_impl(handle_, size_, v, out, counts);
+  else gather_root_impl(handle_, rank_, size_, v, out);
 }
-void Communicator::all_gather(std::span<const std::int32_t> v, std::vector<std::int32_t>& out,
-                              std::vector<int>* counts) const {
-  if (!distributed()) {
-    if (counts) *counts = {static_cast<int>(v.size())};
-    out.assign(v.begin(), v.end());
-    return;
-  }
-  const Timed timed(*this);
-  all_gather_impl(handle_, size_, v, out, counts);
-}
-void Communicator::gather_to_root(std::span<const double> v, std::vector<double>& out) const {
-  if (!distributed()) return out.assign(v.begin(), v.end());
-  const Timed timed(*this);
-  gather_root_impl(handle_, rank_, size_, v, out);
-}
-void Communicator::gather_to_root(std::span<const std::int32_t> v, std::vector<std::int32_t>& out) const {
-  if (!distributed()) return out.assign(v.begin(), v.end());
-  const Timed timed(*this);
-  gather_root_impl(handle_, rank_, size_, v, out);
-}
-std::vector<double> Communicator::gather_to_root(std::span<const double> v) const {
-  const Timed timed(*this);
-  if (!distributed()) return {v.begin(), v.end()};
-  return gather_root_impl(handle_, rank_, size_, v);
-}
-std::vector<std::int32_t> Communicator::gather_to_root(std::span<const std::int32_t> v) const {
-  const Timed timed(*this);
-  if (!distributed()) return {v.begin(), v.end()};
-  return gather_root_impl(handle_, rank_, size_, v);
-}
+
 std::string Communicator::broadcast(const std::string& text) const {
   const Timed timed(*this);
   if (!distributed()) return text;
@@ -249,32 +195,10 @@ void Communicator::min(std::span<double>) const {}
 void Communicator::sum(std::span<long>) const {}
 long Communicator::max(long v) const { return v; }
 long Communicator::exclusive_prefix(long) const { return 0; }
-std::vector<double> Communicator::all_gather(std::span<const double> v, std::vector<int>* counts) const {
-  if (counts) *counts = {static_cast<int>(v.size())};
-  return {v.begin(), v.end()};
-}
-std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t> v, std::vector<int>* counts) const {
-  if (counts) *counts = {static_cast<int>(v.size())};
-  return {v.begin(), v.end()};
-}
-std::vector<double> Communicator::gather_to_root(std::span<const double> v) const { return {v.begin(), v.end()}; }
-void Communicator::all_gather(std::span<const double> v, std::vector<double>& out, std::vector<int>* counts) const {
+template <class T>
+void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::vector<int>* counts, bool) const {
   if (counts) *counts = {static_cast<int>(v.size())};
   out.assign(v.begin(), v.end());
-}
-void Communicator::all_gather(std::span<const std::int32_t> v, std::vector<std::int32_t>& out,
-                              std::vector<int>* counts) const {
-  if (counts) *counts = {static_cast<int>(v.size())};
-  out.assign(v.begin(), v.end());
-}
-void Communicator::gather_to_root(std::span<const double> v, std::vector<double>& out) const {
-  out.assign(v.begin(), v.end());
-}
-void Communicator::gather_to_root(std::span<const std::int32_t> v, std::vector<std::int32_t>& out) const {
-  out.assign(v.begin(), v.end());
-}
-std::vector<std::int32_t> Communicator::gather_to_root(std::span<const std::int32_t> v) const {
-  return {v.begin(), v.end()};
 }
 std::string Communicator::broadcast(const std::string& text) const { return text; }
 std::vector<double> Communicator::exchange(const std::vector<std::vector<double>>& send) const {
@@ -308,7 +232,40 @@ std::string Communicator::first_text(const std::string& text) const {
   return "";
 }
 
-// The scalar forms, for both builds.
+// The gathers' forms and the scalar forms, for both builds.
+std::vector<double> Communicator::all_gather(std::span<const double> v, std::vector<int>* counts) const {
+  std::vector<double> out;
+  gather_into(v, out, counts, true);
+  return out;
+}
+std::vector<std::int32_t> Communicator::all_gather(std::span<const std::int32_t> v, std::vector<int>* counts) const {
+  std::vector<std::int32_t> out;
+  gather_into(v, out, counts, true);
+  return out;
+}
+void Communicator::all_gather(std::span<const double> v, std::vector<double>& out, std::vector<int>* counts) const {
+  gather_into(v, out, counts, true);
+}
+void Communicator::all_gather(std::span<const std::int32_t> v, std::vector<std::int32_t>& out,
+                              std::vector<int>* counts) const {
+  gather_into(v, out, counts, true);
+}
+std::vector<double> Communicator::gather_to_root(std::span<const double> v) const {
+  std::vector<double> out;
+  gather_into(v, out, nullptr, false);
+  return out;
+}
+std::vector<std::int32_t> Communicator::gather_to_root(std::span<const std::int32_t> v) const {
+  std::vector<std::int32_t> out;
+  gather_into(v, out, nullptr, false);
+  return out;
+}
+void Communicator::gather_to_root(std::span<const double> v, std::vector<double>& out) const {
+  gather_into(v, out, nullptr, false);
+}
+void Communicator::gather_to_root(std::span<const std::int32_t> v, std::vector<std::int32_t>& out) const {
+  gather_into(v, out, nullptr, false);
+}
 double Communicator::sum(double v) const {
   sum(std::span<double>(&v, 1));
   return v;

@@ -97,6 +97,9 @@ class Communicator {
     Stats* stats_;
     double start_;
   };
+  /// All gathers: into `out` on every rank (`everywhere`) or on the root only.
+  template <class T>
+  void gather_into(std::span<const T> values, std::vector<T>& out, std::vector<int>* counts, bool everywhere) const;
   int rank_ = 0, size_ = 1;
   std::intptr_t handle_ = 0;  ///< the MPI_Comm, as an integer (the header stays free of mpi.h)
   std::shared_ptr<Stats> stats_;

@@ -54,8 +54,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 
+#include "core/communicator.hpp"
 #include "fracture/fragments.hpp"
 #include "io/atomic_file.hpp"
 #include "monitors/fragment_table.hpp"
@@ -129,6 +131,9 @@ class Efp final : public Monitor {
     step_row(sim);
     return false;
   }
+
+  /// The fragment search of a sample reads every particle; the per-step row sums its rank's.
+  bool needs_every_particle(const Simulation& sim) const override { return times_.would_be_due(sim.time); }
 
   void finish(const Simulation& sim) override {
     if (samples_.empty() || samples_.back().time != sim.time) sample(sim);
@@ -226,6 +231,13 @@ class Efp final : public Monitor {
       s.y += ps.mass[p] * ps.y[p];
       s.tip = std::max(s.tip, ps.x[p] + ps.half_x[p]);
     }
+    const Communicator& comm = sim.particle_comm();  // one rank unless the particles are spread
+    if (comm.distributed()) {
+      std::array<double, 4> sums{m, s.u, s.w, s.y};
+      comm.sum(std::span<double>(sums));
+      m = sums[0], s.u = sums[1], s.w = sums[2], s.y = sums[3];
+      s.tip = comm.max(s.tip);
+    }
     if (m > 0) s.u /= m, s.w /= m, s.y /= m;
     s.speed = mirrored_ ? std::abs(s.u) : std::hypot(s.u, s.w);
     return s;
@@ -242,6 +254,7 @@ class Efp final : public Monitor {
       const auto id = static_cast<std::size_t>(ps.id[p]);
       if (id < main_by_id_.size() && main_by_id_[id]) fastest = std::max(fastest, std::hypot(ps.u[p], ps.w[p]));
     }
+    fastest = sim.particle_comm().max(fastest);
     const bool condition = pen.speed < arrest_speed_ && fastest < arrest_speed_;
     if (!condition) candidate_since_ = -1;
     else if (candidate_since_ < 0) candidate_since_ = sim.time;

@@ -45,6 +45,13 @@ void OutputTimes::start(double start_time) {
   next_ = 0;
 }
 
+bool OutputTimes::would_be_due(double time) const {
+  const double tiny = 1e-12 * end_time_;
+  std::size_t next = next_;
+  while (next < times_.size() && times_[next] < time - tiny) ++next;
+  return next < times_.size() && time >= times_[next] - tiny;
+}
+
 bool OutputTimes::due(double time) {
   const double tiny = 1e-12 * end_time_;
   while (next_ < times_.size() && times_[next_] < time - tiny) ++next_;  // passed (a stop/restart)

@@ -42,6 +42,8 @@ class OutputTimes {
   /// After a step ending at `time`: true once per output time reached (a time passed without
   /// landing on it, e.g. across a restart, is skipped).
   bool due(double time);
+  /// Whether due(time) would be true now (it changes nothing).
+  bool would_be_due(double time) const;
 
  private:
   std::vector<double> requested_, times_;

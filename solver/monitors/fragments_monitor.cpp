@@ -53,6 +53,8 @@ class FragmentsMonitor final : public Monitor {
     return false;
   }
 
+  bool needs_every_particle(const Simulation& sim) const override { return times_.would_be_due(sim.time); }
+
   void finish(const Simulation& sim) override {
     if (searches_.empty() || searches_.back().time != sim.time) search(sim);
   }

@@ -31,6 +31,14 @@ class Monitor {
   virtual void start(const Simulation& sim) = 0;
   /// After every step. Returns true when the monitor asks to end the run; `why` says why.
   virtual bool after_step(const Simulation& sim, std::string& why) = 0;
+  /// Whether the coming after_step reads every particle. In an MPI run the driver then gathers
+  /// them to every rank (an O(N) exchange, sim/gather.hpp); false: it reads its rank's own and
+  /// combines them over Simulation::particle_comm() itself. start and finish always see every
+  /// particle.
+  virtual bool needs_every_particle(const Simulation& sim) const {
+    (void)sim;
+    return true;
+  }
   /// The run has ended (whatever the reason): take the final measurements.
   virtual void finish(const Simulation& sim) = 0;
   /// Its numbers, under metrics.<name> in summary.json.

@@ -36,8 +36,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <span>
 #include <sstream>
 
+#include "core/communicator.hpp"
 #include "core/errors.hpp"
 #include "io/atomic_file.hpp"
 #include "monitors/monitor.hpp"
@@ -87,6 +89,8 @@ class RodImpact final : public Monitor {
   }
 
   const std::string& name() const override { return name_; }
+  /// Sums and extremes of the rod's particles, combined over the ranks here.
+  bool needs_every_particle(const Simulation&) const override { return false; }
 
   void start(const Simulation& sim) override {
     const RodState s = measure(sim);
@@ -230,11 +234,21 @@ class RodImpact final : public Monitor {
       s.kinetic += 0.5 * ps.mass[p] * (ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]);
       s.max_radius = std::max(s.max_radius, b[p] + lb[p]);
     }
+    const Communicator& comm = sim.particle_comm();  // one rank unless the particles are spread
+    if (comm.distributed()) {
+      std::array<double, 2> sums{s.momentum_to_wall, s.kinetic}, lows{lo, near}, highs{hi, s.max_radius};
+      comm.sum(std::span<double>(sums));
+      comm.min(std::span<double>(lows));
+      comm.max(std::span<double>(highs));
+      s.momentum_to_wall = sums[0], s.kinetic = sums[1], lo = lows[0], near = lows[1], hi = highs[0];
+      s.max_radius = highs[1];
+    }
     for (std::size_t p = 0; p < ps.size(); ++p) {
       if (!mine(ps, p)) continue;
       const double distance = towards_ < 0 ? (a[p] - la[p]) - wall_ : wall_ - (a[p] + la[p]);
       if (distance <= near + face_band_) s.face_radius = std::max(s.face_radius, b[p] + lb[p]);
     }
+    s.face_radius = comm.max(s.face_radius);
     s.length = hi - lo;
     s.gap = near;
     return s;
@@ -252,6 +266,13 @@ class RodImpact final : public Monitor {
       if (!mine(ps, p) || !(ps.plastic_strain[p] > out[0])) continue;
       out = {ps.plastic_strain[p], std::abs(a[p] - wall_), b[p]};
     }
+    const Communicator& comm = sim.particle_comm();
+    if (!comm.distributed()) return out;
+    // The largest over the ranks; a tie goes to the lowest rank.
+    const std::vector<double> all = comm.all_gather(std::span<const double>(out));
+    out = {all[0], all[1], all[2]};
+    for (std::size_t k = 3; k + 2 < all.size(); k += 3)
+      if (all[k] > out[0]) out = {all[k], all[k + 1], all[k + 2]};
     return out;
   }
 
@@ -268,6 +289,9 @@ class RodImpact final : public Monitor {
       if (bin >= radius.size()) radius.resize(bin + 1, 0.0);
       radius[bin] = std::max(radius[bin], b[p] + lb[p]);
     }
+    const Communicator& comm = sim.particle_comm();
+    radius.resize(static_cast<std::size_t>(comm.max(static_cast<long>(radius.size()))), 0.0);
+    comm.max(std::span<double>(radius));
     std::vector<std::pair<double, double>> out;
     for (std::size_t k = 0; k < radius.size(); ++k)
       if (radius[k] > 0) out.emplace_back((static_cast<double>(k) + 0.5) * cell_, radius[k]);

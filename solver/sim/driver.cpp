@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -342,8 +343,12 @@ void TimeLoop::check_time_step(double dt, double first_dt) const {
 
 bool TimeLoop::monitors_stop(std::string& message) {
   if (monitors_.empty()) return false;
-  const WholeParticles whole(sim_, gathered_, true,
-                             Gathered::Pieces);  // a distributed run's monitors see every particle
+  // A distributed run gathers every particle only for a step where a monitor reads them all
+  // (a sample); the others sum their own over the ranks (every rank decides alike: by time).
+  bool gather = false;
+  for (const auto& m : monitors_) gather = gather || m->needs_every_particle(sim_);
+  std::optional<WholeParticles> whole;
+  if (gather) whole.emplace(sim_, gathered_, true, Gathered::Pieces);
   bool stop = false;
   for (auto& m : monitors_) {  // every monitor sees every step, even after one asked to stop
     std::string why;

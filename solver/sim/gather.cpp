@@ -120,6 +120,7 @@ WholeParticles::WholeParticles(Simulation& sim, GatherScratch& scratch, bool eve
   if (!here_) return;
   swap_contents(sim.particles, own_);  // own_ now holds this rank's particles
   sim.index_materials();
+  sim.holds_every_particle = true;
   swapped_ = true;
 }
 
@@ -127,6 +128,7 @@ WholeParticles::~WholeParticles() {
   if (!swapped_) return;
   swap_contents(sim_.particles, own_);
   sim_.index_materials();
+  sim_.holds_every_particle = false;
 }
 
 }  // namespace inchm

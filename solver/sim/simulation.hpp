@@ -72,6 +72,12 @@ class Simulation {
   /// The ranks the particles are spread over (sim/decomposition.hpp); the grid holds the same.
   /// One rank until spread_over: seeding and restores run on every rank alike, with every particle.
   const Communicator& comm() const { return comm_; }
+  /// The ranks over which sim.particles are spread right now: comm(), or one rank while a
+  /// gather holds every particle here (sim/gather.hpp). What sums over the particles (the
+  /// monitors) sums over these ranks.
+  const Communicator& particle_comm() const { return holds_every_particle ? one_rank_ : comm_; }
+  /// Set by WholeParticles while sim.particles holds every rank's particles.
+  bool holds_every_particle = false;
   /// From now on this rank holds only its own particles (sim/decomposition.hpp), node sums are
   /// summed over `comm`, and the ledger is the run's total as of the last step's end.
   void spread_over(const Communicator& comm);
@@ -134,7 +140,7 @@ class Simulation {
 
  private:
   const scene::Scene* scene_;
-  Communicator comm_;
+  Communicator comm_, one_rank_;
   std::vector<double> ledger_summed_;  ///< the totals at the last sum_ledger_over_ranks
 };
 

@@ -120,6 +120,39 @@ def field_differences(a: Path, b: Path) -> dict:
     return out
 
 
+def metrics_difference(a: Path, b: Path) -> tuple:
+    """The monitors' metrics of two runs (summary.json "metrics"): the largest relative
+    difference over every number (relative to max(|a|, |b|), 0 where both are 0), and the names
+    that differ in kind (a number against a null, a different count of items)."""
+    worst, mismatched = 0.0, []
+
+    def walk(x, y, where):
+        nonlocal worst
+        if isinstance(x, bool) or isinstance(y, bool) or isinstance(x, str):
+            if x != y:
+                mismatched.append(where)
+        elif isinstance(x, (int, float)) and isinstance(y, (int, float)):
+            scale = max(abs(x), abs(y))
+            if scale > 0:
+                worst = max(worst, abs(x - y) / scale)
+        elif isinstance(x, dict) and isinstance(y, dict):
+            for k in set(x) | set(y):
+                if k not in x or k not in y:
+                    mismatched.append(f"{where}.{k}")
+                else:
+                    walk(x[k], y[k], f"{where}.{k}")
+        elif isinstance(x, list) and isinstance(y, list):
+            if len(x) != len(y):
+                mismatched.append(where)
+            for k, (u, v) in enumerate(zip(x, y)):
+                walk(u, v, f"{where}[{k}]")
+        elif x != y:
+            mismatched.append(where)
+
+    walk(summary(a).get("metrics", {}), summary(b).get("metrics", {}), "metrics")
+    return worst, mismatched
+
+
 def totals_difference(a: Path, b: Path) -> dict:
     """Relative differences of the summary's conservation figures and steps."""
     sa, sb = summary(a), summary(b)

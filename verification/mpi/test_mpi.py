@@ -66,6 +66,9 @@ def _compare(label, scene, steps, ranks, work: Path, sets=()):
     assert t["steps"][0] == t["steps"][1]
     worst = max(d["fields"].values())
     field = max(d["fields"], key=d["fields"].get)
+    metrics_worst, mismatched = cr.metrics_difference(s_out, m_out)
+    assert not mismatched, f"monitor metrics differ in kind: {mismatched}"
+    assert metrics_worst <= AGREEMENT_GATE, f"monitor metrics differ by {metrics_worst:.2e}"
     return worst, field, t, cr.summary(m_out)
 
 
