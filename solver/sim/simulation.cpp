@@ -118,10 +118,13 @@ void seed_particles(Simulation& sim) {
     const int n = body.particles_per_cell;
     const double spacing = h / n;
     const auto box = body.region.bounds();
-    const int i0 = std::max(0, static_cast<int>(std::floor((box[0] - g.x_min()) / h)));
-    const int i1 = std::min(g.cells_x(), static_cast<int>(std::ceil((box[1] - g.x_min()) / h)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((box[2] - g.y_min()) / h)));
-    const int j1 = std::min(g.cells_y(), static_cast<int>(std::ceil((box[3] - g.y_min()) / h)));
+    // Clamped before the cast: a body's extent may lie far outside the grid (a shape of
+    // 5e88 cm cast to int was undefined behaviour; found by fuzz_scene).
+    auto cell = [](double c, int cells) { return !(c > 0.0) ? 0 : c >= cells ? cells : static_cast<int>(c); };
+    const int i0 = cell(std::floor((box[0] - g.x_min()) / h), g.cells_x());
+    const int i1 = cell(std::ceil((box[1] - g.x_min()) / h), g.cells_x());
+    const int j0 = cell(std::floor((box[2] - g.y_min()) / h), g.cells_y());
+    const int j1 = cell(std::ceil((box[3] - g.y_min()) / h), g.cells_y());
     std::mt19937_64 rng(static_cast<std::uint64_t>(body.seed));
     std::uniform_real_distribution<double> jitter(-body.perturbation * spacing, body.perturbation * spacing);
 
