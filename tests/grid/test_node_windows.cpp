@@ -22,7 +22,7 @@ TEST(NodeBox, MeetJoinAndGrowAsBoxesDo) {
   const NodeBox j = a.join(b);
   EXPECT_EQ(j.size(), 8 * 7);
   EXPECT_EQ(NodeBox{}.join(a).size(), a.size());  // an empty box joins as nothing
-  const NodeBox g = a.grown(2, 7, 4);               // clipped to columns 0..6, rows 0..3
+  const NodeBox g = a.grown(2, 7, 4);             // clipped to columns 0..6, rows 0..3
   EXPECT_EQ(g.c0, 0);
   EXPECT_EQ(g.c1, 6);
   EXPECT_EQ(g.r0, 0);

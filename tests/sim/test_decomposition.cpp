@@ -60,7 +60,8 @@ TEST(Decomposition, CutsSplitTheParticleCountAndBlocksAreNearSquare) {
     ASSERT_EQ(d.px * d.py, ranks);
     EXPECT_EQ(d.px, ranks);  // a 40 x 10 grid: blocks along x are the squarer ones
     std::vector<long> count(static_cast<std::size_t>(ranks), 0);
-    for (std::size_t p = 0; p < n; ++p) ++count[static_cast<std::size_t>(d.owner(sim, sim.particles.x[p], sim.particles.y[p]))];
+    for (std::size_t p = 0; p < n; ++p)
+      ++count[static_cast<std::size_t>(d.owner(sim, sim.particles.x[p], sim.particles.y[p]))];
     EXPECT_EQ(std::accumulate(count.begin(), count.end(), 0L), static_cast<long>(n));
     // Cuts fall on cell columns: each block within one column's particles of n / ranks.
     const long column = 2 * 10 * 2;  // the first body's columns hold 2 x 20 particles (2 per cell and direction)
