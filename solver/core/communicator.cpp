@@ -122,13 +122,6 @@ long Communicator::max(long v) const {
   if (distributed()) allreduce(handle_, std::span<long>(&v, 1), MPI_MAX);
   return v;
 }
-long Communicator::exclusive_prefix(long count) const {
-  const Timed timed(*this);
-  if (!distributed()) return 0;
-  long before = 0;
-  MPI_Exscan(&count, &before, 1, MPI_LONG, MPI_SUM, comm_of(handle_));
-  return rank_ == 0 ? 0 : before;
-}
 template <class T>
 void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::vector<int>* counts,
                                bool everywhere) const {
@@ -142,16 +135,6 @@ void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::v
   else gather_root_impl(handle_, rank_, size_, v, out);
 }
 
-std::string Communicator::broadcast(const std::string& text) const {
-  const Timed timed(*this);
-  if (!distributed()) return text;
-  long n = static_cast<long>(text.size());
-  MPI_Bcast(&n, 1, MPI_LONG, 0, comm_of(handle_));
-  std::string out = text;
-  out.resize(static_cast<std::size_t>(n));
-  MPI_Bcast(out.data(), static_cast<int>(n), MPI_CHAR, 0, comm_of(handle_));
-  return out;
-}
 std::vector<double> Communicator::exchange(const std::vector<std::vector<double>>& send) const {
   const Timed timed(*this);
   if (!distributed()) return send.empty() ? std::vector<double>{} : send[0];
@@ -194,13 +177,11 @@ void Communicator::max(std::span<double>) const {}
 void Communicator::min(std::span<double>) const {}
 void Communicator::sum(std::span<long>) const {}
 long Communicator::max(long v) const { return v; }
-long Communicator::exclusive_prefix(long) const { return 0; }
 template <class T>
 void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::vector<int>* counts, bool) const {
   if (counts) *counts = {static_cast<int>(v.size())};
   out.assign(v.begin(), v.end());
 }
-std::string Communicator::broadcast(const std::string& text) const { return text; }
 std::vector<double> Communicator::exchange(const std::vector<std::vector<double>>& send) const {
   return send.empty() ? std::vector<double>{} : send[0];
 }

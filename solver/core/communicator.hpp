@@ -47,8 +47,6 @@ class Communicator {
   long max(long v) const;
   /// Whether any rank passed true.
   bool any(bool v) const;
-  /// This rank's offset in a rank-ordered concatenation: the sum of `count` over lower ranks.
-  long exclusive_prefix(long count) const;
 
   /// Every rank's values, concatenated in rank order, on every rank; `counts` (optional) gets
   /// each rank's length.
@@ -63,8 +61,6 @@ class Communicator {
   std::vector<std::int32_t> gather_to_root(std::span<const std::int32_t> values) const;
   void gather_to_root(std::span<const double> values, std::vector<double>& out) const;
   void gather_to_root(std::span<const std::int32_t> values, std::vector<std::int32_t>& out) const;
-  /// Root's string on every rank.
-  std::string broadcast(const std::string& text) const;
   /// The first non-empty `text` in rank order, on every rank ("" when all are empty).
   std::string first_text(const std::string& text) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "core/communicator.hpp"
 
@@ -55,6 +56,8 @@ bool NodeWindows::books(std::size_t index) const {
 
 void NodeWindows::combine(const Communicator& comm, double* const* targets, int count, bool maximum,
                           std::vector<double>& buffer) const {
+  // locate_particles sets the windows every step, before any scatter.
+  if (!ready()) throw std::logic_error("NodeWindows::combine: a node sum across ranks before locate_particles");
   std::vector<double>& result = result_;
   const std::size_t layer = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
   auto at = [&](int f, int c, int r) {

@@ -224,9 +224,7 @@ class TimeLoop {
  public:
   TimeLoop(const scene::Scene& scene, Simulation& sim, OutputFolder& out, Monitors& monitors, const Baseline& base,
            std::vector<Event> events, bool quiet, Decomposition blocks)
-      : blocks_(std::move(blocks)),
-        balance_interval_(scene.run.integer("balance_interval")),
-        scene_(scene),
+      : scene_(scene),
         sim_(sim),
         out_(out),
         monitors_(monitors),
@@ -236,7 +234,9 @@ class TimeLoop {
         times_(output_times(scene, sim.time)),
         outputs_(times_),
         events_(std::move(events)),
-        done_(events_.size(), false) {
+        done_(events_.size(), false),
+        blocks_(std::move(blocks)),
+        balance_interval_(scene.run.integer("balance_interval")) {
     // The loop lands on event times exactly, as on output times.
     for (const auto& e : events_)
       if (!e.by_step && e.time > sim.time && e.time < scene.run.real("end_time")) times_.push_back(e.time);
@@ -264,19 +264,11 @@ class TimeLoop {
   /// Events already due when the loop starts (a restart, or time 0): those that change the run
   /// are applied; the others belong to the part already run.
   void apply_due_changes();
-
- private:
-  Decomposition blocks_;
-  long balance_interval_;
-  GatherScratch gathered_;  ///< the monitors' view of every rank's particles, kept between steps
-  long rebalances_ = 0;
-  long migrated_ = 0;
-
- public:
-  /// Particles sent to another rank, and block moves, so far (summary.json "decomposition").
+  /// An MPI run: the blocks now, particles sent to another rank and block moves so far
+  /// (summary.json "decomposition").
+  const Decomposition& blocks() const { return blocks_; }
   long migrated() const { return migrated_; }
   long rebalances() const { return rebalances_; }
-  const Decomposition& blocks() const { return blocks_; }
 
  private:
   void take_step(double dt);
@@ -303,6 +295,11 @@ class TimeLoop {
   std::vector<Event> events_;
   std::vector<bool> done_;
   std::vector<std::string> event_log_;
+  Decomposition blocks_;
+  long balance_interval_;
+  GatherScratch gathered_;  ///< the monitors' view of every rank's particles, kept between steps
+  long rebalances_ = 0;
+  long migrated_ = 0;
 };
 
 void TimeLoop::take_step(double dt) {

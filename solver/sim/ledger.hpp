@@ -66,9 +66,10 @@ class Ledger {
   std::vector<double>& values() { return values_; }
   const std::vector<double>& values() const { return values_; }
   bool has(std::string_view name) const;
+  /// The term's place in terms() and values(); an unknown name is a programming error.
+  std::size_t slot(std::string_view name) const;
 
  private:
-  std::size_t slot(std::string_view name) const;
   std::vector<LedgerTerm> terms_;
   std::vector<double> values_;
 };

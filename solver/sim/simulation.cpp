@@ -60,10 +60,7 @@ void Simulation::spread_over(const Communicator& comm) {
 
 double Simulation::ledger_total(std::string_view name) const {
   if (!comm_.distributed()) return ledger[name];
-  (void)ledger[name];  // an unknown name throws, as on one rank
-  const auto& terms = ledger.terms();
-  std::size_t k = 0;
-  while (terms[k].name != name) ++k;  // a known name (Ledger::operator[] checked it above on one rank)
+  const std::size_t k = ledger.slot(name);
   return ledger_summed_[k] + comm_.sum(ledger.values()[k] - ledger_summed_[k]);
 }
 

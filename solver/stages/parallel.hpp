@@ -10,7 +10,6 @@
 #include <array>
 #include <cstddef>
 #include <limits>
-#include <span>
 #include <vector>
 
 #include "grid/grid.hpp"
@@ -60,29 +59,11 @@ void scatter_to_nodes(std::size_t particles, std::size_t nodes, const std::vecto
   }
 }
 
-/// Sum F node fields on the active ranges over the ranks of a distributed grid (one message:
-/// the ranges of every field packed into `buffer`). Nothing on one rank.
+/// Complete F node fields over the ranks of a distributed grid: the halo sums of
+/// grid/node_windows.hpp, on the nodes this rank needs. Nothing on one rank.
 template <int F>
 void sum_over_ranks(const Grid& g, const std::array<double*, F>& targets, std::vector<double>& buffer) {
-  const Communicator& comm = g.communicator();
-  if (!comm.distributed()) return;
-  if (g.windows.ready()) {  // the halo sums (grid/node_windows.hpp)
-    g.windows.combine(comm, targets.data(), F, false, buffer);
-    return;
-  }
-  std::size_t length = 0;
-  for (const auto& r : g.active()) length += r.end - r.begin;
-  buffer.resize(length * F);
-  double* at = buffer.data();
-  for (double* t : targets)
-    for (const auto& r : g.active()) at = std::copy(t + r.begin, t + r.end, at);
-  comm.sum(std::span<double>(buffer.data(), buffer.size()));
-  const double* from = buffer.data();
-  for (double* t : targets)
-    for (const auto& r : g.active()) {
-      std::copy(from, from + (r.end - r.begin), t + r.begin);
-      from += r.end - r.begin;
-    }
+  if (g.communicator().distributed()) g.windows.combine(g.communicator(), targets.data(), F, false, buffer);
 }
 
 /// The same on every node of the grid's active ranges (grid/grid.hpp), summed over the ranks
@@ -134,12 +115,8 @@ void scatter_max_to_nodes(std::size_t particles, const Grid& g, double* target, 
                           Kernel&& kernel) {
   scatter_max_to_nodes(particles, g.node_count(), g.active(), target, buffer, kernel);
   if (!g.communicator().distributed()) return;
-  if (g.windows.ready()) {
-    double* const targets[1] = {target};
-    g.windows.combine(g.communicator(), targets, 1, true, buffer);
-    return;
-  }
-  for (const auto& r : g.active()) g.communicator().max(std::span<double>(target + r.begin, r.end - r.begin));
+  double* const targets[1] = {target};
+  g.windows.combine(g.communicator(), targets, 1, true, buffer);
 }
 
 /// The scatters on every node of an array of `nodes` (no grid: the helpers' own tests).

@@ -99,7 +99,7 @@ class StabilityAuditProcess final : public Process {
     sim.comm().sum(std::span<double>(sums));
     double& booked = sim.ledger["irreversible_heat"];
     const double heat = booked + sums[0];
-    if (!sim.comm().distributed() || sim.books_node_terms()) booked = heat;
+    if (sim.books_node_terms()) booked = heat;  // the root (on one rank: always)
     const double kinetic = sums[1];
     sums[0] = sums[2];
     // Below round_off of the internal energy the running total is the sums' rounding (each step
