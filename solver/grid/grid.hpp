@@ -22,6 +22,14 @@
 /// a field has mass, is 0 there instead of -infinity): set_active zeroes what leaves a range.
 /// Reductions over the ranges keep the thread partition of the whole array
 /// (parallel_sums_active), so the results are the bits of a loop over every node.
+///
+/// Stored window: a grid holds the nodes of a box of the whole grid's storage columns and rows
+/// (column = i + kGhost, row = j + kGhost). That is the whole grid, except on a rank of a
+/// distributed run, which keeps only the window its particles' stencils reach and the margin
+/// the halo sums need (set_window; stages/transfer.cpp moves it as the particles move). Node
+/// indices (i, j) stay those of the whole grid everywhere: index() maps them into the window,
+/// i_of() and j_of() map back, so boundary conditions that compare i with 0 or cells_x() work
+/// on any window. stride(), rows(), layer_size() and node_count() describe what is stored.
 
 #include <cstddef>
 #include <cstdint>
@@ -55,12 +63,28 @@ class Grid {
   double x_max() const { return x_min_ + h_ * cells_x_; }
   double y_max() const { return y_min_ + h_ * cells_y_; }
 
-  /// Node counts including ghosts.
-  int stride() const { return cells_x_ + 1 + 2 * kGhost; }
-  int rows() const { return cells_y_ + 1 + 2 * kGhost; }
+  /// Node columns and rows of the whole grid, ghosts included.
+  int whole_columns() const { return cells_x_ + 1 + 2 * kGhost; }
+  int whole_rows() const { return cells_y_ + 1 + 2 * kGhost; }
+  /// The stored box of storage columns and rows (the whole grid unless set_window changed it).
+  const NodeBox& window() const { return window_; }
+  /// Store only `box` (inside the whole grid, not empty): every node array is reallocated for
+  /// it and zeroed, and the whole window becomes active. Nothing is kept: node arrays are
+  /// rebuilt from the particles every step, so a window is moved only between steps or before
+  /// the step's first scatter.
+  void set_window(const NodeBox& box);
+  /// Stored node columns and rows (one layer).
+  int stride() const { return window_.c1 - window_.c0 + 1; }
+  int rows() const { return window_.r1 - window_.r0 + 1; }
+  /// index(i, j) = (i + column_offset()) + (j + row_offset()) * stride().
+  int column_offset() const { return column_offset_; }
+  int row_offset() const { return row_offset_; }
   std::size_t layer_size() const { return static_cast<std::size_t>(stride()) * rows(); }
   /// Velocity fields (1 without contact).
   int fields() const { return fields_; }
+  /// Make it `fields` velocity fields (contact, separation: while the processes are built),
+  /// reallocating every node array for the window, zeroed.
+  void set_fields(int fields);
   /// Nodes in every node array: all layers.
   std::size_t node_count() const { return layer_size() * static_cast<std::size_t>(fields_); }
   /// The node ranges node loops visit this step, sorted, disjoint, at most one per field.
@@ -71,9 +95,9 @@ class Grid {
   /// The most velocity fields a grid may have (the separation's max_fields limit).
   static constexpr int kMaxFields = 64;
   /// The ranks whose particles share this grid (core/communicator.hpp). A distributed run
-  /// keeps the whole grid on every rank and completes the node values of every particle-to-node
-  /// scatter over the ranks on the nodes this rank needs (stages/parallel.hpp, `windows`); a
-  /// grid of one rank (the default) does nothing more.
+  /// keeps its window of the grid on every rank and completes the node values of every
+  /// particle-to-node scatter over the ranks on the nodes this rank needs (stages/parallel.hpp,
+  /// `windows`); a grid of one rank (the default) does nothing more.
   const Communicator& communicator() const { return comm_; }
   void set_communicator(const Communicator& comm) { comm_ = comm; }
   /// Whether this rank counts node `index` in node totals (ledger terms of node work): always on
@@ -82,15 +106,16 @@ class Grid {
   /// A distributed run's node windows, set by locate_particles every step.
   NodeWindows windows;
 
-  /// Storage index of node (i, j); i in [-kGhost, cells_x + kGhost].
+  /// Storage index of node (i, j) of the whole grid (i in [-kGhost, cells_x + kGhost]), which
+  /// must lie in the window.
   std::size_t index(int i, int j) const {
-    return static_cast<std::size_t>(i + kGhost) + static_cast<std::size_t>(j + kGhost) * stride();
+    return static_cast<std::size_t>(i + column_offset_) + static_cast<std::size_t>(j + row_offset_) * stride();
   }
   double node_x(int i) const { return x_min_ + h_ * i; }
   double node_y(int j) const { return y_min_ + h_ * j; }
   /// Logical index (i, j) of a storage index.
-  int i_of(std::size_t n) const { return static_cast<int>(in_layer(n) % stride()) - kGhost; }
-  int j_of(std::size_t n) const { return static_cast<int>(in_layer(n) / stride()) - kGhost; }
+  int i_of(std::size_t n) const { return static_cast<int>(in_layer(n) % stride()) - column_offset_; }
+  int j_of(std::size_t n) const { return static_cast<int>(in_layer(n) / stride()) - row_offset_; }
   /// The index within its layer.
   std::size_t in_layer(std::size_t n) const { return fields_ == 1 ? n : n % layer_size(); }
 
@@ -122,7 +147,10 @@ class Grid {
   double x_min_ = 0, y_min_ = 0, h_ = 1;
   int cells_x_ = 0, cells_y_ = 0;
   int fields_ = 1;
+  NodeBox window_;
+  int column_offset_ = kGhost, row_offset_ = kGhost;
   std::vector<NodeRange> active_;  ///< initially the whole array
+  void allocate();
   Communicator comm_;
 };
 

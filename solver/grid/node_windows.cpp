@@ -23,7 +23,9 @@ NodeBox NodeBox::join(const NodeBox& o) const {
   return {std::min(c0, o.c0), std::max(c1, o.c1), std::min(r0, o.r0), std::max(r1, o.r1)};
 }
 
-void NodeWindows::update(const Communicator& comm, std::span<const NodeBox> mine, int columns, int rows) {
+void NodeWindows::update(const Communicator& comm, std::span<const NodeBox> mine, int columns, int rows,
+                         const NodeBox& window) {
+  window_ = window;
   ranks_ = comm.size();
   rank_ = comm.rank();
   fields_ = static_cast<int>(mine.size());
@@ -43,12 +45,22 @@ void NodeWindows::update(const Communicator& comm, std::span<const NodeBox> mine
       reach_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].join(touched(q, f));
     need_[static_cast<std::size_t>(q)] = reach_[static_cast<std::size_t>(q)].grown(kMargin, columns_, rows_);
   }
+  const NodeBox& need_box = need_[static_cast<std::size_t>(rank_)];
+  if (!need_box.empty() && need_box.meet(window_).size() != need_box.size())
+    throw std::logic_error("NodeWindows::update: this rank's grid window does not hold the nodes it needs");
+}
+
+NodeBox NodeWindows::reached(int field) const {
+  NodeBox box;
+  for (int q = 0; q < ranks_; ++q) box = box.join(touched(q, field).meet(need(rank_)));
+  return box;
 }
 
 bool NodeWindows::books(std::size_t index) const {
-  const std::size_t in_layer = index % (static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_));
-  const int c = static_cast<int>(in_layer % static_cast<std::size_t>(columns_));
-  const int r = static_cast<int>(in_layer / static_cast<std::size_t>(columns_));
+  const auto stored_columns = static_cast<std::size_t>(window_.c1 - window_.c0 + 1);
+  const std::size_t in_layer = index % (stored_columns * static_cast<std::size_t>(window_.r1 - window_.r0 + 1));
+  const int c = static_cast<int>(in_layer % stored_columns) + window_.c0;
+  const int r = static_cast<int>(in_layer / stored_columns) + window_.r0;
   for (int q = 0; q < ranks_; ++q)
     if (reach(q).holds(c, r)) return q == rank_;
   return false;  // no rank's particles reach it: nothing to count
@@ -59,10 +71,12 @@ void NodeWindows::combine(const Communicator& comm, double* const* targets, int 
   // locate_particles sets the windows every step, before any scatter.
   if (!ready()) throw std::logic_error("NodeWindows::combine: a node sum across ranks before locate_particles");
   std::vector<double>& result = result_;
-  const std::size_t layer = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
+  // Node (c, r) of field f in this rank's window.
+  const auto stored_columns = static_cast<std::size_t>(window_.c1 - window_.c0 + 1);
+  const std::size_t layer = stored_columns * static_cast<std::size_t>(window_.r1 - window_.r0 + 1);
   auto at = [&](int f, int c, int r) {
-    return static_cast<std::size_t>(f) * layer + static_cast<std::size_t>(r) * static_cast<std::size_t>(columns_) +
-           static_cast<std::size_t>(c);
+    return static_cast<std::size_t>(f) * layer + static_cast<std::size_t>(r - window_.r0) * stored_columns +
+           static_cast<std::size_t>(c - window_.c0);
   };
   // This rank's partials on what every other rank needs, arrays then fields then rows.
   std::vector<std::vector<double>> send(static_cast<std::size_t>(ranks_));

@@ -3,7 +3,9 @@
 /// @brief Which nodes each rank of a distributed run reaches, and the halo sums over them
 /// (docs/mpi.md, "Node sums").
 ///
-/// Every rank holds the whole grid, but its particles reach only a window of it. After
+/// Every rank stores only a window of the grid (Grid::window, set by locate_particles to cover
+/// its need box below). Boxes here are in the whole grid's storage coordinates, the same on
+/// every rank; the node arrays passed in are this rank's window. After
 /// locate_particles each rank knows, for every rank q and field f, the box of columns and rows
 /// its particles' stencils cover (`touched(q, f)`), and the box over all fields (`reach(q)`).
 /// A rank needs correct node values on `need(q)`: its reach grown by kMargin nodes (a node-only
@@ -46,7 +48,9 @@ class NodeWindows {
   static constexpr int kMargin = 2;
 
   /// Set this rank's touched boxes (one per field) and learn every rank's (collective).
-  void update(const Communicator& comm, std::span<const NodeBox> mine, int columns, int rows);
+  /// `columns` x `rows`: the whole grid's layer; `window`: the box this rank's node arrays store
+  /// (it must hold this rank's need box).
+  void update(const Communicator& comm, std::span<const NodeBox> mine, int columns, int rows, const NodeBox& window);
   bool ready() const { return ranks_ > 0; }
   const NodeBox& touched(int rank, int field) const {
     return touched_[static_cast<std::size_t>(rank) * static_cast<std::size_t>(fields_) +
@@ -54,8 +58,11 @@ class NodeWindows {
   }
   const NodeBox& reach(int rank) const { return reach_[static_cast<std::size_t>(rank)]; }
   const NodeBox& need(int rank) const { return need_[static_cast<std::size_t>(rank)]; }
-  /// Whether this rank counts node `index` (any layer) in node totals.
+  /// Whether this rank counts node `index` (any layer of its window) in node totals.
   bool books(std::size_t index) const;
+  /// The nodes of `field` inside this rank's need box that some rank's particles reach: where
+  /// this rank's node values may be nonzero after a scatter.
+  NodeBox reached(int field) const;
 
   /// Complete the sums (or maxima, `maximum`) of `count` node arrays of the grid over the ranks,
   /// on this rank's need window (collective). Every array holds one layer per field. Maxima are
@@ -66,6 +73,7 @@ class NodeWindows {
 
  private:
   int ranks_ = 0, rank_ = 0, fields_ = 1, columns_ = 0, rows_ = 0;
+  NodeBox window_;
   std::vector<NodeBox> touched_, reach_, need_;
   // combine's scratch, kept between calls: the sums, and per field the box of nodes to complete.
   mutable std::vector<double> result_;

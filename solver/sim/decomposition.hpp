@@ -8,9 +8,9 @@
 /// rank = bx + px by. A particle belongs to the block of its centre's cell (clamped to the grid:
 /// a particle past a side, leaving through an outflow, stays with the edge block).
 ///
-/// What stays whole on every rank: the grid. Node sums are completed over the ranks after each
-/// scatter by a halo exchange (grid/node_windows.hpp), so the blocks decide only where particles
-/// live; a grid of the block and its ghost layers only (docs/mpi.md) is not built.
+/// The grid follows: each rank stores the window of nodes its particles reach and a halo margin
+/// (Grid::window, moved by locate_particles), and node sums are completed over the ranks after
+/// each scatter by a halo exchange (grid/node_windows.hpp).
 
 #include <vector>
 

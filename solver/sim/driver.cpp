@@ -12,6 +12,7 @@
 #include <iostream>
 #include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 #include <utility>
 
@@ -512,7 +513,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   const int threads = checked_thread_count(options);
   omp_set_num_threads(threads);
   refuse_output_over_input(options);
-  Simulation sim(scene, options.processes ? *options.processes : process_registry());
+  Simulation sim(scene, options.processes ? *options.processes : process_registry(),
+                 options.comm.distributed() ? GridStorage::Window : GridStorage::Whole);
   Baseline base;
   const bool restart = !options.restart_file.empty();
   std::vector<std::string> restart_warnings;
@@ -609,6 +611,10 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
     for (auto& m : monitors) m->write_files(out.dir());
   if (sim.comm().distributed()) {
     const auto counts = particle_counts(sim);
+    // Node memory: each rank stores its window of the grid (grid/grid.hpp), against the whole.
+    const double stored = static_cast<double>(sim.grid.node_count());
+    const std::vector<double> nodes = sim.comm().all_gather(std::span<const double>(&stored, 1));
+    const double whole = static_cast<double>(sim.grid.whole_columns()) * sim.grid.whole_rows() * sim.grid.fields();
     report.decomposition =
         io::JsonObject()
             .add("ranks", sim.comm().size())
@@ -618,6 +624,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
             .add("y_cuts", std::vector<double>(loop.blocks().y_cuts.begin(), loop.blocks().y_cuts.end()))
             .add("particles_per_rank", std::vector<double>(counts.begin(), counts.end()))
             .add("imbalance", Decomposition::imbalance(counts))
+            .add("grid_nodes_per_rank", nodes)
+            .add("grid_nodes_whole", whole)
             .add("migrated_particles", sim.comm().sum(loop.migrated()))
             .add("rebalances", loop.rebalances())
             .add("communication_seconds", sim.comm().max(sim.comm().seconds()))

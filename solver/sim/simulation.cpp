@@ -10,11 +10,13 @@
 
 namespace inchm {
 
-Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registry)
+Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registry, GridStorage storage)
     : geometry(scene.geometry),
       grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y),
       boundaries(scene.sides),
       scene_(&scene) {
+  // One node until the first step places the window (the processes below may add fields).
+  if (storage == GridStorage::Window) grid.set_window({0, 0, 0, 0});
   settings.shape = scene.shape;
   settings.flip = scene.numerics.real("flip");
   settings.flip_in_shocks = scene.numerics.real("flip_in_shocks");

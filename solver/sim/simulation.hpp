@@ -63,10 +63,15 @@ struct SchemeSettings {
   long sort_interval = 0;  ///< steps between reorderings of the particles by cell (0: never)
 };
 
+/// What the grid stores (grid/grid.hpp): all of it, or, on a rank of a distributed run, only the
+/// window its particles reach, which locate_particles sets on the first step (nothing before).
+enum class GridStorage { Whole, Window };
+
 class Simulation {
  public:
   /// The processes of `registry` that the scene switches on configure it, in registry order.
-  explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry());
+  explicit Simulation(const scene::Scene& scene, const ProcessRegistry& registry = process_registry(),
+                      GridStorage storage = GridStorage::Whole);
 
   const scene::Scene& scene() const { return *scene_; }
   /// The ranks the particles are spread over (sim/decomposition.hpp); the grid holds the same.
@@ -87,10 +92,11 @@ class Simulation {
   /// Sum the ledger's increments since the last call over the ranks (the driver, after each
   /// step); every rank then holds the run's totals.
   void sum_ledger_over_ranks();
-  /// Whether this rank books the ledger terms of node work (boundaries, contact, reprojection,
-  /// node body forces) and of decisions every rank makes alike. Every rank holds the whole grid
-  /// and does every node loop, so exactly one rank books them; particle terms are booked by
-  /// the rank that owns the particle, and the driver sums each step's increments over ranks.
+  /// Whether this rank books the ledger terms of decisions every rank makes alike (the audits'
+  /// fill and heat, the separation's field count): the root. Node work (boundaries, contact,
+  /// reprojection, node body forces) is booked per node by the rank that Grid::books names,
+  /// particle terms by the rank that owns the particle; the driver sums each step's increments
+  /// over the ranks.
   bool books_node_terms() const { return comm_.is_root(); }
   /// Whether particle p's material is a fluid without strength and without a fracture model:
   /// what the gas-dynamic options and audits act on. A fracture model's failures open cracks

@@ -37,7 +37,7 @@ inline BlockSums gather_block(const ParticleLanes& a, std::size_t p) {
   int most_i = 0, most_j = 0;
   for (std::size_t lane = 0; lane < N; ++lane) {
     const std::size_t q = p + lane;
-    base[lane] = (a.first_i[q] + a.ghost) + (std::int64_t{a.first_j[q]} + a.ghost) * a.stride;
+    base[lane] = (a.first_i[q] + a.column_offset) + (std::int64_t{a.first_j[q]} + a.row_offset) * a.stride;
     ni[lane] = a.count_i[q], nj[lane] = a.count_j[q];
     most_i = std::max<int>(most_i, a.count_i[q]), most_j = std::max<int>(most_j, a.count_j[q]);
   }

@@ -20,7 +20,7 @@ struct ParticleLanes {
   // the nodes (Grid arrays) and the stencils (ShapeCache arrays, kMaxNodes1d weights a particle)
   const double *half_x, *half_y, *delta_x, *delta_y, *velocity_x, *velocity_y;
   std::int64_t stride;
-  int ghost;
+  int column_offset, row_offset;  ///< Grid::index(i, j) = (i + column_offset) + (j + row_offset) * stride
   const std::int32_t *first_i, *first_j;
   const std::uint8_t *count_i, *count_j;
   const double *wx, *dwx, *wy, *dwy, *wy_area;

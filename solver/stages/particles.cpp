@@ -217,7 +217,7 @@ ParticleLanes lane_arguments(const ParticleStep& s, ParticleStore& ps, bool with
   a.mismatch_to_internal = s.mismatch_to_internal, a.gimp = s.gimp, a.axisymmetric = s.geometry.axisymmetric();
   a.half_x = g.half_x.data(), a.half_y = g.half_y.data(), a.delta_x = g.delta_x.data(), a.delta_y = g.delta_y.data();
   a.velocity_x = g.velocity_x.data(), a.velocity_y = g.velocity_y.data();
-  a.stride = g.stride(), a.ghost = Grid::kGhost;
+  a.stride = g.stride(), a.column_offset = g.column_offset(), a.row_offset = g.row_offset();
   a.first_i = sc.first_i.data(), a.first_j = sc.first_j.data(), a.count_i = sc.count_i.data();
   a.count_j = sc.count_j.data(), a.wx = sc.wx.data(), a.dwx = sc.dwx.data(), a.wy = sc.wy.data();
   a.dwy = sc.dwy.data(), a.wy_area = sc.radial ? sc.wy_area.data() : sc.wy.data();

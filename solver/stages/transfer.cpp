@@ -106,27 +106,59 @@ inline bool finish_stencil(const FoldSides& f, int cells, CacheRow r) {
 namespace {
 
 /// A distributed run: the box of node columns and rows each field's stencils cover on this
-/// rank (padded to 3 nodes, as the walks pad them), shared with every rank (grid/node_windows.hpp).
-void note_windows(Simulation& sim) {
-  Grid& g = sim.grid;
+/// rank (padded to 3 nodes, as the walks pad them), in the whole grid's storage coordinates.
+/// The stencils are not yet moved to their field's layer.
+std::vector<NodeBox> touched_boxes(const Simulation& sim) {
+  const Grid& g = sim.grid;
   const auto& sc = sim.shape;
-  const std::size_t n = sim.particles.size();
-  const int rows = g.rows();
+  const auto& ps = sim.particles;
+  const std::size_t n = ps.size();
+  const bool layered = g.fields() > 1;
   std::vector<NodeBox> boxes(static_cast<std::size_t>(g.fields()));
 #pragma omp parallel
   {
     std::vector<NodeBox> mine(boxes.size());
 #pragma omp for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
-      const int c0 = sc.first_i[p] + Grid::kGhost, row = sc.first_j[p] + Grid::kGhost;  // the row holds the layer
-      const int r0 = row % rows;
-      auto& box = mine[static_cast<std::size_t>(row / rows)];
+      const int c0 = sc.first_i[p] + Grid::kGhost, r0 = sc.first_j[p] + Grid::kGhost;
+      auto& box = mine[layered ? static_cast<std::size_t>(ps.field[p]) : 0];
       box = box.join({c0, c0 + std::max<int>(sc.count_i[p], 3) - 1, r0, r0 + std::max<int>(sc.count_j[p], 3) - 1});
     }
 #pragma omp critical
     for (std::size_t f = 0; f < boxes.size(); ++f) boxes[f] = boxes[f].join(mine[f]);
   }
-  g.windows.update(g.communicator(), boxes, g.stride(), rows);
+  return boxes;
+}
+
+/// Nodes a rank's window keeps beyond its need box, so that it moves only after its particles
+/// have moved a few cells (each move reallocates and zeroes the window's node arrays).
+constexpr int kWindowSlack = 8;
+
+/// A distributed run: keep this rank's grid window around the nodes it needs this step (its
+/// stencils and the halo margin), moving it when they leave it or when it has grown to more
+/// than four times what they need (the blocks moved), and share the touched boxes with every
+/// rank (grid/node_windows.hpp). Then the stencils move to their field's layer of the window.
+void note_windows(Simulation& sim) {
+  Grid& g = sim.grid;
+  const std::vector<NodeBox> boxes = touched_boxes(sim);
+  NodeBox reach;
+  for (const auto& b : boxes) reach = reach.join(b);
+  const int columns = g.whole_columns(), rows = g.whole_rows();
+  const NodeBox need = reach.grown(NodeWindows::kMargin, columns, rows);
+  if (!need.empty()) {
+    const NodeBox w = g.window();
+    const bool outside = w.meet(need).size() != need.size();
+    const NodeBox wanted = need.grown(kWindowSlack, columns, rows);
+    if (outside || w.size() > 4 * wanted.size()) g.set_window(wanted);
+  }
+  g.windows.update(g.communicator(), boxes, columns, rows, g.window());
+  if (g.fields() > 1) {
+    auto& first_j = sim.shape.first_j;
+    const auto& field = sim.particles.field;
+    const int stored_rows = g.rows();
+#pragma omp parallel for schedule(static)
+    for (std::size_t p = 0; p < first_j.size(); ++p) first_j[p] += field[p] * stored_rows;
+  }
 }
 
 }  // namespace
@@ -141,8 +173,10 @@ void locate_particles(Simulation& sim) {
   // (shape_functions.hpp); gas scenes keep the original arithmetic.
   const bool exact_edges = sim.settings.exact_edges;
   // Contact: a particle's stencil lives in its body's layer of the node arrays; adding
-  // field * rows to the first row makes grid.index() land there (grid.hpp).
-  const bool fields = g.fields() > 1;
+  // field * rows to the first row makes grid.index() land there (grid.hpp). A distributed run
+  // adds it once its window is set (note_windows).
+  const bool distributed = g.communicator().distributed();
+  const bool fields = g.fields() > 1 && !distributed;
   const int rows = g.rows();
   // Solids only (their free and walled surfaces carry stress); gas scenes keep their bits.
   const FoldSides fold_x = exact_edges ? fold_sides(sim, 0) : FoldSides{};
@@ -198,7 +232,7 @@ void locate_particles(Simulation& sim) {
        << ps.x[p] << ", " << ps.y[p] << ") cm";
     return os.str();
   });
-  if (g.communicator().distributed()) note_windows(sim);
+  if (distributed) note_windows(sim);
 }
 
 void project_to_grid(Simulation& sim) {

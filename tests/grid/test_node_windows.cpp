@@ -35,7 +35,7 @@ TEST(NodeWindows, OneRankBooksWhatItsParticlesReachAndKeepsItsSums) {
   const Communicator one;  // one rank: the gathers are the identity
   NodeWindows w;
   const std::vector<NodeBox> touched{{1, 2, 1, 2}, {3, 3, 0, 0}};  // two fields
-  w.update(one, touched, 5, 4);
+  w.update(one, touched, 5, 4, NodeBox{0, 4, 0, 3});               // the whole grid stored
   ASSERT_TRUE(w.ready());
   EXPECT_EQ(w.reach(0).c0, 1);
   EXPECT_EQ(w.reach(0).c1, 3);

@@ -53,6 +53,13 @@ SCENES = [
 ]
 
 
+# Scenes whose grid is large beside the halo margin: the largest rank's window must be well under
+# the whole grid (measured when the windows came: EFP 0.30, Taylor 0.19, Sod 0.65, the halo
+# margin and slack being a larger part of a small grid; the bound leaves room for the blocks and
+# windows to move, not for a grid stored whole).
+WINDOWED = {"efp": 0.6, "taylor_copper": 0.75, "sod": 0.75}
+
+
 def _compare(label, scene, steps, ranks, work: Path, sets=()):
     sets = [f"run.max_steps={steps}", *sets]
     s_out, m_out = work / "serial", work / f"np{ranks}"
@@ -84,6 +91,14 @@ def test_two_ranks_agree_with_serial(label, scene, steps, tmp_path):
                      f"{label}: the energy balance of 2 ranks against serial's")
     assert summary["ranks"] == 2 and summary["decomposition"]["ranks"] == 2
     assert sum(summary["decomposition"]["particles_per_rank"]) == summary["particles"]
+    # Each rank stores its window of the grid only (grid/grid.hpp, Grid::window).
+    nodes = summary["decomposition"]["grid_nodes_per_rank"]
+    share = max(nodes) / summary["decomposition"]["grid_nodes_whole"]
+    CASE.metric(f"{label}_np2_grid_share", share, "1",
+                f"{label}: the most grid nodes a rank stores, over the whole grid's, 2 ranks")
+    if label in WINDOWED:
+        assert CASE.gate(f"{label}_np2_grid_divided", share, "<=", WINDOWED[label],
+                         f"{label}: the largest rank's grid window against the whole grid")
 
 
 @pytest.mark.parametrize("label,scene,steps", [SCENES[0], SCENES[4], SCENES[5]],

@@ -25,8 +25,7 @@ class ContactProcess final : public Process {
     s.contact_gap_tolerance = block.real("gap_tolerance");
     s.contact_heat_to_internal = block.text("heat") == "internal";
     // One velocity field (a layer of every node array) per body.
-    sim.grid =
-        Grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y, static_cast<int>(scene.bodies.size()));
+    sim.grid.set_fields(static_cast<int>(scene.bodies.size()));
     sim.particles.has_fields = true;
   }
 
@@ -99,32 +98,41 @@ void find_active_nodes(Simulation& sim) {
   // Fixed-size scratch (fields <= Grid::kMaxFields): no allocation inside the step.
   std::array<std::size_t, Grid::kMaxFields> lo, hi;
   lo.fill(g.node_count()), hi.fill(0);
-#pragma omp parallel
-  {
-    std::array<std::size_t, Grid::kMaxFields> my_lo, my_hi;
-    my_lo.fill(g.node_count()), my_hi.fill(0);
-#pragma omp for schedule(static)
-    for (std::size_t p = 0; p < n; ++p) {
-      const ShapeWeights c = weights_of(sc, p);
-      const std::size_t first = g.index(c.first_i, c.first_j);
-      const std::size_t last = g.index(c.first_i + std::max(c.count_i, 3) - 1, c.first_j + std::max(c.count_j, 3) - 1);
-      const std::size_t f = first / layer;
-      my_lo[f] = std::min(my_lo[f], first);
-      my_hi[f] = std::max(my_hi[f], last + 1);
-    }
-#pragma omp critical
+  if (g.communicator().distributed()) {
+    // Every node of this rank's need box that any rank's particles reach (its own included):
+    // the halo sums may make them nonzero here (grid/node_windows.hpp).
+    const NodeBox& w = g.window();
+    const auto columns = static_cast<std::size_t>(g.stride());
     for (std::size_t f = 0; f < fields; ++f) {
-      lo[f] = std::min(lo[f], my_lo[f]);
-      hi[f] = std::max(hi[f], my_hi[f]);
+      const NodeBox b = g.windows.reached(static_cast<int>(f));
+      if (b.empty()) {
+        lo[f] = hi[f] = 0;
+        continue;
+      }
+      lo[f] = f * layer + static_cast<std::size_t>(b.r0 - w.r0) * columns + static_cast<std::size_t>(b.c0 - w.c0);
+      hi[f] = f * layer + static_cast<std::size_t>(b.r1 - w.r0) * columns + static_cast<std::size_t>(b.c1 - w.c0) + 1;
     }
-  }
-  if (g.communicator().distributed()) {  // the same ranges on every rank: the node sums span them
-    std::array<double, 2 * Grid::kMaxFields> bounds{};
-    for (std::size_t f = 0; f < fields; ++f)
-      bounds[f] = -static_cast<double>(lo[f]), bounds[fields + f] = static_cast<double>(hi[f]);
-    g.communicator().max(std::span<double>(bounds.data(), 2 * fields));
-    for (std::size_t f = 0; f < fields; ++f)
-      lo[f] = static_cast<std::size_t>(-bounds[f]), hi[f] = static_cast<std::size_t>(bounds[fields + f]);
+  } else {
+#pragma omp parallel
+    {
+      std::array<std::size_t, Grid::kMaxFields> my_lo, my_hi;
+      my_lo.fill(g.node_count()), my_hi.fill(0);
+#pragma omp for schedule(static)
+      for (std::size_t p = 0; p < n; ++p) {
+        const ShapeWeights c = weights_of(sc, p);
+        const std::size_t first = g.index(c.first_i, c.first_j);
+        const std::size_t last =
+            g.index(c.first_i + std::max(c.count_i, 3) - 1, c.first_j + std::max(c.count_j, 3) - 1);
+        const std::size_t f = first / layer;
+        my_lo[f] = std::min(my_lo[f], first);
+        my_hi[f] = std::max(my_hi[f], last + 1);
+      }
+#pragma omp critical
+      for (std::size_t f = 0; f < fields; ++f) {
+        lo[f] = std::min(lo[f], my_lo[f]);
+        hi[f] = std::max(hi[f], my_hi[f]);
+      }
+    }
   }
   std::array<NodeRange, Grid::kMaxFields> active;
   std::size_t ranges = 0;

@@ -109,7 +109,7 @@ class SeparationProcess final : public Process {
     // sides' failed particles (pulled bar at 0.02 cm: the inner ones of the right half at
     // -0.19 v while its intact ones flew at 0.99 v).
     options_.failed_links = kSeparationFailedLinks;
-    sim.grid = Grid(scene.x_min, scene.y_min, scene.cell, scene.cells_x, scene.cells_y, fields_);
+    sim.grid.set_fields(fields_);
   }
 
   std::vector<PlacedStage> stages(const Simulation& sim) override {
