@@ -1,7 +1,9 @@
 #include "sim/balance.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 
 #include "sim/simulation.hpp"
 
@@ -25,7 +27,11 @@ Baseline baseline_of(const Simulation& sim) {
   Baseline b{sums.mass, sums.momentum_x, sums.momentum_y, sums.total_energy(), 0};
   for (std::size_t p = 0; p < ps.size(); ++p)
     b.momentum_scale += ps.mass[p] * (std::hypot(ps.u[p], ps.w[p]) + ps.sound_speed[p]);
-  return b;
+  if (!sim.comm().distributed()) return b;
+  // Seeded by block: each rank's part, summed in rank order.
+  std::array<double, 5> parts{b.mass, b.momentum_x, b.momentum_y, b.energy, b.momentum_scale};
+  sim.comm().sum(std::span<double>(parts));
+  return {parts[0], parts[1], parts[2], parts[3], parts[4]};
 }
 
 Balance balance(const ConservedSums& now, const Ledger& l, const Baseline& base, bool axisymmetric) {

@@ -17,7 +17,7 @@ struct Baseline {
   double momentum_scale = 0;  ///< sum_p m_p (|v_p| + c_p) at the start [g cm/us]: the momentum error's scale
 };
 
-/// The baseline of a simulation's present state.
+/// The baseline of a simulation's present state, over the ranks of sim.comm().
 Baseline baseline_of(const Simulation& sim);
 
 struct Balance {

@@ -66,8 +66,12 @@ double Decomposition::imbalance(const std::vector<long>& counts) {
   return total > 0.0 ? most * static_cast<double>(counts.size()) / total : 1.0;
 }
 
-Decomposition balanced_blocks(const Simulation& sim, int ranks) {
-  const Grid& g = sim.grid;
+namespace {
+
+/// Blocks for `ranks` ranks cut where the particle counts per cell column and per cell row
+/// (summed over every rank already) split evenly.
+Decomposition blocks_from_counts(const Grid& g, int ranks, const std::vector<double>& columns,
+                                 const std::vector<double>& rows) {
   Decomposition d;
   // px x py = ranks with the blocks closest to square (in cells).
   double best = 1e300;
@@ -84,6 +88,15 @@ Decomposition balanced_blocks(const Simulation& sim, int ranks) {
                      std::to_string(ranks) + " MPI ranks cannot share a grid of " + std::to_string(g.cells_x()) +
                          " x " + std::to_string(g.cells_y()) +
                          " cells: every block needs a cell column and row; use fewer ranks");
+  d.x_cuts = even_cuts(columns, d.px);
+  d.y_cuts = even_cuts(rows, d.py);
+  return d;
+}
+
+}  // namespace
+
+Decomposition balanced_blocks(const Simulation& sim, int ranks) {
+  const Grid& g = sim.grid;
   std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
       rows(static_cast<std::size_t>(g.cells_y()), 0.0);
   const auto& ps = sim.particles;
@@ -93,9 +106,18 @@ Decomposition balanced_blocks(const Simulation& sim, int ranks) {
   }
   sim.comm().sum(std::span<double>(columns));
   sim.comm().sum(std::span<double>(rows));
-  d.x_cuts = even_cuts(columns, d.px);
-  d.y_cuts = even_cuts(rows, d.py);
-  return d;
+  return blocks_from_counts(g, ranks, columns, rows);
+}
+
+Decomposition seeding_blocks(const Simulation& sim, int ranks) {
+  const Grid& g = sim.grid;
+  std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
+      rows(static_cast<std::size_t>(g.cells_y()), 0.0);
+  for_each_seed(sim, [&](std::size_t, double x, double y, double) {
+    columns[static_cast<std::size_t>(cell_of(x, g.x_min(), g.h(), g.cells_x()))] += 1.0;
+    rows[static_cast<std::size_t>(cell_of(y, g.y_min(), g.h(), g.cells_y()))] += 1.0;
+  });
+  return blocks_from_counts(g, ranks, columns, rows);
 }
 
 void keep_own_particles(Simulation& sim, const Decomposition& blocks, int rank) {

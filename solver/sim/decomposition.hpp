@@ -32,6 +32,10 @@ struct Decomposition {
 /// summed over sim.comm() (one rank before spread_over: every rank holds every particle).
 Decomposition balanced_blocks(const Simulation& sim, int ranks);
 
+/// The same for the particles the scene's bodies will seed (for_each_seed), before any is
+/// stored: a distributed run seeds by block (every rank counts every particle, stores its own).
+Decomposition seeding_blocks(const Simulation& sim, int ranks);
+
 /// Keep only the particles `blocks` gives `rank` (every rank held all of them: seeding,
 /// restore), in their order.
 void keep_own_particles(Simulation& sim, const Decomposition& blocks, int rank);

@@ -518,14 +518,25 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   Baseline base;
   const bool restart = !options.restart_file.empty();
   std::vector<std::string> restart_warnings;
-  if (restart) restart_warnings = restore(sim, options.restart_file, base, true);
-  else if (!options.initial_state.empty()) restore(sim, options.initial_state, base, false);
-  else seed_particles(sim);
-  if (!restart) base = baseline_of(sim);
-  // An MPI run: every rank made every particle (the same baseline); each keeps its block's.
   Decomposition blocks;
+  const bool seeded_by_block = !restart && options.initial_state.empty() && options.comm.distributed();
+  if (restart) {
+    restart_warnings = restore(sim, options.restart_file, base, true);
+  } else if (!options.initial_state.empty()) {
+    restore(sim, options.initial_state, base, false);
+  } else if (seeded_by_block) {
+    // An MPI run seeds by block: every rank counts every particle and stores its block's.
+    blocks = seeding_blocks(sim, options.comm.size());
+    sim.spread_over(options.comm);
+    seed_particles(sim, [&](double x, double y) { return blocks.owner(sim, x, y) == options.comm.rank(); });
+  } else {
+    seed_particles(sim);
+  }
+  if (!restart) base = baseline_of(sim);  // summed over the ranks
+  // An MPI run from a dump: every rank read every particle (the same baseline); each keeps its
+  // block's.
   GatherScratch gathered;  // the monitors' view of every rank's particles (sim/gather.hpp)
-  if (options.comm.distributed()) {
+  if (options.comm.distributed() && !seeded_by_block) {
     blocks = balanced_blocks(sim, options.comm.size());
     keep_own_particles(sim, blocks, options.comm.rank());
     sim.spread_over(options.comm);

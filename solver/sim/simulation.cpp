@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
 #include <span>
 
@@ -93,27 +95,14 @@ void Simulation::evaluate_eos() {
   for (const auto& p : processes) p->after_eos(*this);
 }
 
-void seed_particles(Simulation& sim) {
+void for_each_seed(const Simulation& sim,
+                   const std::function<void(std::size_t body, double x, double y, double spacing)>& visit) {
   const auto& scene = sim.scene();
   const Grid& g = sim.grid;
   const double h = g.h();
-  ParticleStore& ps = sim.particles;
-  ps.resize(0);
-  std::vector<std::int32_t> body_of;
-
-  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
-    const auto& body = scene.bodies[b];
-    // Later bodies replace earlier ones where they overlap.
-    std::vector<std::uint8_t> keep(ps.size(), 1);
-    for (std::size_t p = 0; p < ps.size(); ++p) keep[p] = !body.region.contains(ps.x[p], ps.y[p]);
-    ps.compact(keep);
-    {
-      std::size_t out = 0;
-      for (std::size_t p = 0; p < keep.size(); ++p)
-        if (keep[p]) body_of[out++] = body_of[p];
-      body_of.resize(out);
-    }
-
+  const auto& bodies = scene.bodies;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const auto& body = bodies[b];
     const int n = body.particles_per_cell;
     const double spacing = h / n;
     const auto box = body.region.bounds();
@@ -126,7 +115,11 @@ void seed_particles(Simulation& sim) {
     const int j1 = cell(std::ceil((box[3] - g.y_min()) / h), g.cells_y());
     std::mt19937_64 rng(static_cast<std::uint64_t>(body.seed));
     std::uniform_real_distribution<double> jitter(-body.perturbation * spacing, body.perturbation * spacing);
-
+    auto replaced = [&](double x, double y) {  // by a later body
+      for (std::size_t later = b + 1; later < bodies.size(); ++later)
+        if (bodies[later].region.contains(x, y)) return true;
+      return false;
+    };
     for (int j = j0; j < j1; ++j)
       for (int i = i0; i < i1; ++i)
         for (int b2 = 0; b2 < n; ++b2)
@@ -135,49 +128,71 @@ void seed_particles(Simulation& sim) {
             // quarter points for n = 2), so they sit symmetrically about the grid nodes.
             double x = g.node_x(i) + (a + 0.5) * spacing;
             double y = g.node_y(j) + (b2 + 0.5) * spacing;
-            if (body.perturbation > 0) {
+            if (body.perturbation > 0) {  // drawn for every lattice point: the same jitter on every rank
               x += jitter(rng);
               y += jitter(rng);
             }
-            if (!body.region.contains(x, y)) continue;
-            const std::size_t p = ps.size();
-            ps.resize(p + 1);
-            body_of.push_back(static_cast<std::int32_t>(b));
-            ps.x[p] = x;
-            ps.y[p] = y;
-            ps.half_x[p] = ps.half_y[p] = 0.5 * spacing;
-            ps.material[p] = body.material_index;
-            ps.density[p] = body.density;
-            ps.volume[p] = spacing * spacing * sim.geometry.volume_weight(y);
-            ps.mass[p] = body.density * ps.volume[p];
-            double u = body.velocity_x, w = body.velocity_y;
-            const double rx = x - body.centre_x, ry = y - body.centre_y, r = std::hypot(rx, ry);
-            if (body.radial_velocity != 0.0 && r > 0.0) {
-              u += body.radial_velocity * rx / r;
-              w += body.radial_velocity * ry / r;
-            }
-            ps.u[p] = u;
-            ps.w[p] = w;
+            if (body.region.contains(x, y) && !replaced(x, y)) visit(b, x, y, spacing);
           }
   }
-  if (ps.size() == 0)
+}
+
+void seed_particles(Simulation& sim, const std::function<bool(double x, double y)>& keep) {
+  const auto& scene = sim.scene();
+  ParticleStore& ps = sim.particles;
+  ps.resize(0);
+  std::vector<std::int32_t> body_of;
+  // Per body, over every particle seeded (stored here or not): the count and the mass, summed
+  // in seeding order (the serial bits on every rank).
+  std::vector<std::size_t> seeded(scene.bodies.size(), 0);
+  std::vector<double> body_mass(scene.bodies.size(), 0.0);
+  std::int64_t next_id = 0;
+  constexpr std::int64_t kMostIds = std::numeric_limits<std::int32_t>::max();
+  for_each_seed(sim, [&](std::size_t b, double x, double y, double spacing) {
+    const auto& body = scene.bodies[b];
+    const double volume = spacing * spacing * sim.geometry.volume_weight(y);
+    const double mass = body.density * volume;
+    ++seeded[b];
+    body_mass[b] += mass;
+    const std::int64_t id = next_id++;
+    if (id > kMostIds)
+      throw InputError(SourceLocation{scene.file, 0, 0},
+                       "the bodies seed more than 2^31 particles: particle ids are 32-bit; use a coarser grid or "
+                       "fewer particles per cell");
+    if (keep && !keep(x, y)) return;
+    const std::size_t p = ps.size();
+    ps.resize(p + 1);
+    body_of.push_back(static_cast<std::int32_t>(b));
+    ps.id[p] = static_cast<std::int32_t>(id);
+    ps.x[p] = x;
+    ps.y[p] = y;
+    ps.half_x[p] = ps.half_y[p] = 0.5 * spacing;
+    ps.material[p] = body.material_index;
+    ps.density[p] = body.density;
+    ps.volume[p] = volume;
+    ps.mass[p] = mass;
+    double u = body.velocity_x, w = body.velocity_y;
+    const double rx = x - body.centre_x, ry = y - body.centre_y, r = std::hypot(rx, ry);
+    if (body.radial_velocity != 0.0 && r > 0.0) {
+      u += body.radial_velocity * rx / r;
+      w += body.radial_velocity * ry / r;
+    }
+    ps.u[p] = u;
+    ps.w[p] = w;
+  });
+  if (next_id == 0)
     throw InputError(SourceLocation{scene.file, 0, 0}, "the bodies produced no particles inside the grid");
   // The loader refuses a body with no particle position in the grid; one can still lose all of
   // them to later bodies, which replace earlier ones where they overlap.
-  std::vector<std::size_t> seeded(scene.bodies.size(), 0);
-  for (auto b : body_of) ++seeded[static_cast<std::size_t>(b)];
   for (std::size_t b = 0; b < scene.bodies.size(); ++b)
     if (seeded[b] == 0)
       throw InputError(scene.body_blocks[b].location(),
                        "body " + std::to_string(b) + " (material '" + scene.bodies[b].material +
                            "') has no particles: later bodies, which replace earlier ones where they overlap, "
                            "cover all of it");
-  for (std::size_t p = 0; p < ps.size(); ++p) ps.id[p] = static_cast<std::int32_t>(p);
   for (const auto& p : sim.processes) p->seeded(sim, body_of);
 
   // Internal energy from what each body gave.
-  std::vector<double> body_mass(scene.bodies.size(), 0.0);
-  for (std::size_t p = 0; p < ps.size(); ++p) body_mass[body_of[p]] += ps.mass[p];
   for (std::size_t p = 0; p < ps.size(); ++p) {
     const auto& body = scene.bodies[body_of[p]];
     const auto& eos = *sim.materials[body.material_index].eos;

@@ -4,6 +4,7 @@
 /// settings, ledger and the step plan); stages get it as their argument. No global state.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -150,7 +151,15 @@ class Simulation {
   std::vector<double> ledger_summed_;  ///< the totals at the last sum_ledger_over_ranks
 };
 
-/// Fill the particle store from the scene's bodies (quarter-point layout by default).
-void seed_particles(Simulation& sim);
+/// visit(body, x, y, spacing) for every particle the scene's bodies seed, in seeding order (the
+/// order of their ids): body by body, cell row by row, and within a cell row by row; a later
+/// body replaces an earlier one where they overlap. Every rank visits every particle alike.
+void for_each_seed(const Simulation& sim,
+                   const std::function<void(std::size_t body, double x, double y, double spacing)>& visit);
+
+/// Fill the particle store from the scene's bodies (quarter-point layout by default). `keep`
+/// (x, y): whether this rank stores the particle seeded there (a distributed run seeds by
+/// block); ids, body masses and the checks count every particle, stored or not.
+void seed_particles(Simulation& sim, const std::function<bool(double x, double y)>& keep = {});
 
 }  // namespace inchm
