@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -26,6 +27,7 @@ class Handle {
   Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = H5I_INVALID_HID; }
   ~Handle() { close(); }
 
   hid_t get() const { return id_; }
@@ -85,17 +87,22 @@ struct Values {
   }
 };
 
-/// The checksum of a snapshot's contents: attributes, then real datasets, then integer ones,
-/// each group in name order (the writer and the reader both see them sorted this way).
-std::string contents_checksum(const SnapshotAttributes& a, const std::map<std::string, Values<double>>& reals,
-                              const std::map<std::string, Values<std::int32_t>>& ints) {
-  Checksum c;
+/// The attributes' part of a snapshot's checksum (its beginning).
+void add_attributes(Checksum& c, const SnapshotAttributes& a) {
   c.add(a.time);
   c.add(static_cast<long long>(a.step));
   c.add(std::string_view(a.unit_system));
   c.add(std::string_view(a.revision));
   for (const auto& [name, value] : a.numbers) c.add(std::string_view(name)), c.add(value);
   for (const auto& [name, value] : a.strings) c.add(std::string_view(name)), c.add(std::string_view(value));
+}
+
+/// The checksum of a snapshot's contents: attributes, then real datasets, then integer ones,
+/// each group in name order (the writer and the reader both see them sorted this way).
+std::string contents_checksum(const SnapshotAttributes& a, const std::map<std::string, Values<double>>& reals,
+                              const std::map<std::string, Values<std::int32_t>>& ints) {
+  Checksum c;
+  add_attributes(c, a);
   for (const auto& [name, v] : reals) {
     c.add(std::string_view(name));
     c.add(static_cast<long long>(v.size));
@@ -264,20 +271,31 @@ class SnapshotReader {
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(where_, what); }
 
-  Snapshot read() const {
-    std::error_code ec;
-    if (!fs::exists(file_, ec)) fail("snapshot file does not exist");
-    if (fs::is_directory(file_, ec)) fail("snapshot path is a directory, not a file");
-    if (H5Fis_hdf5(file_.c_str()) <= 0) fail("not an HDF5 file (expected a snapshot)");
-    Handle file(H5Fopen(file_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) fail("cannot open HDF5 snapshot");
-
+  /// Every row, or (`keep`) the rows it selects.
+  Snapshot read(const RowSelection* keep) const {
+    const Handle file = open();
     Snapshot snapshot;
     std::optional<std::string> checksum;
     read_attributes(file.get(), snapshot.attributes, checksum);
-    read_datasets(file.get(), snapshot);
-    if (checksum) verify(snapshot, *checksum);
+    if (!keep) {
+      read_datasets(file.get(), snapshot);
+      if (checksum) verify(snapshot, *checksum);
+      return snapshot;
+    }
+    Checksum sum;
+    add_attributes(sum, snapshot.attributes);
+    read_selected(file.get(), snapshot, *keep, sum);
+    if (checksum) compare(sum.text(), *checksum, snapshot);
     return snapshot;
+  }
+
+  void positions(const std::function<void(double, double)>& visit) const {
+    const Handle file = open();
+    const DatasetInfo position = position_info(survey_datasets(file.get()));
+    Handle set(H5Dopen2(file.get(), "position", H5P_DEFAULT), H5Dclose);
+    read_slabs<double>(set.get(), position, H5T_NATIVE_DOUBLE, [&](hsize_t, hsize_t rows, const double* v) {
+      for (hsize_t r = 0; r < rows; ++r) visit(v[2 * r], v[2 * r + 1]);
+    });
   }
 
  private:
@@ -290,8 +308,21 @@ class SnapshotReader {
     }
   }
 
+  Handle open() const {
+    std::error_code ec;
+    if (!fs::exists(file_, ec)) fail("snapshot file does not exist");
+    if (fs::is_directory(file_, ec)) fail("snapshot path is a directory, not a file");
+    if (H5Fis_hdf5(file_.c_str()) <= 0) fail("not an HDF5 file (expected a snapshot)");
+    Handle file(H5Fopen(file_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) fail("cannot open HDF5 snapshot");
+    return file;
+  }
+
   void verify(Snapshot& snapshot, const std::string& stored) const {
-    const std::string computed = snapshot_checksum(snapshot);
+    compare(snapshot_checksum(snapshot), stored, snapshot);
+  }
+
+  void compare(const std::string& computed, const std::string& stored, Snapshot& snapshot) const {
     if (computed != stored)
       fail("checksum mismatch: the file says " + stored + ", its contents give " + computed +
            " (the file is corrupt or was changed after it was written)");
@@ -401,7 +432,18 @@ class SnapshotReader {
     return names;
   }
 
-  void read_datasets(hid_t file, Snapshot& out) const {
+  /// A dataset of the snapshot, checked (rank, length, storage, type) but not read.
+  struct DatasetInfo {
+    std::string name;
+    bool real = true;
+    int rank = 1;
+    hsize_t count = 0, components = 1;
+    std::string unit;
+  };
+
+  /// Every dataset at the root, in name order (the checksum's order), checked as a whole.
+  std::vector<DatasetInfo> survey_datasets(hid_t file) const {
+    std::vector<DatasetInfo> sets;
     std::optional<std::pair<std::string, hsize_t>> reference;  // first dataset's name and length
     for (const auto& name : root_link_names(file)) {
       const std::string what = "dataset '" + name + "'";
@@ -431,21 +473,117 @@ class SnapshotReader {
       const H5T_class_t cls = H5Tget_class(type.get());
       if (cls == H5T_FLOAT) {
         if (dims[1] < 1) fail(what + " has no components");
-        std::vector<double> values(count * dims[1]);
-        if (!values.empty() &&
-            H5Dread(object.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
-          fail("cannot read " + what);
-        }
-        out.real_fields[name] = std::move(values);
-        out.components[name] = static_cast<int>(dims[1]);
       } else if (cls == H5T_INTEGER) {
         if (rank != 1) fail(what + " is an integer field of rank 2; expected rank 1");
-        out.int_fields[name] = read_int32(object.get(), count, what);
       } else {
         fail(what + " has an unsupported type (expected floating point or integer)");
       }
-      out.units[name] = read_unit(object.get(), what);
+      sets.push_back({name, cls == H5T_FLOAT, rank, dims[0], dims[1], read_unit(object.get(), what)});
     }
+    std::sort(sets.begin(), sets.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    return sets;
+  }
+
+  void read_datasets(hid_t file, Snapshot& out) const {
+    for (const auto& d : survey_datasets(file)) {
+      const std::string what = "dataset '" + d.name + "'";
+      Handle set(H5Dopen2(file, d.name.c_str(), H5P_DEFAULT), H5Dclose);
+      if (!set.valid()) fail("cannot open " + what);
+      if (d.real) {
+        std::vector<double> values(d.count * d.components);
+        if (!values.empty() &&
+            H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+          fail("cannot read " + what);
+        }
+        out.real_fields[d.name] = std::move(values);
+        out.components[d.name] = static_cast<int>(d.components);
+      } else {
+        out.int_fields[d.name] = read_int32(set.get(), d.count, what);
+      }
+      out.units[d.name] = d.unit;
+      out.total_rows = d.count;
+    }
+  }
+
+  const DatasetInfo& position_info(const std::vector<DatasetInfo>& sets) const {
+    for (const auto& d : sets)
+      if (d.name == "position") {
+        if (!d.real || d.rank != 2 || d.components != 2) fail("dataset 'position' is not N x 2 floating point");
+        return d;
+      }
+    fail("dump has no dataset 'position'");
+  }
+
+  /// fn(first row, rows, values) for consecutive slabs of rows of a dataset, read as `memory`.
+  template <class T, class Fn>
+  void read_slabs(hid_t set, const DatasetInfo& d, hid_t memory, Fn&& fn) const {
+    constexpr hsize_t kSlabRows = hsize_t{1} << 16;
+    std::vector<T> buffer;
+    Handle space(H5Dget_space(set), H5Sclose);
+    for (hsize_t r0 = 0; r0 < d.count; r0 += kSlabRows) {
+      const hsize_t rows = std::min(kSlabRows, d.count - r0), values = rows * d.components;
+      buffer.resize(values);
+      const hsize_t start[2] = {r0, 0}, count[2] = {rows, d.components};
+      Handle slab(H5Screate_simple(1, &values, nullptr), H5Sclose);
+      if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+          H5Dread(set, memory, slab.get(), space.get(), H5P_DEFAULT, buffer.data()) < 0)
+        fail("cannot read dataset '" + d.name + "'");
+      fn(r0, rows, buffer.data());
+    }
+  }
+
+  /// The rows `keep` selects of every dataset, a slab at a time; `sum` gets every value, kept
+  /// or not, in the checksum's order (real datasets by name, then integer ones).
+  void read_selected(hid_t file, Snapshot& out, const RowSelection& keep, Checksum& sum) const {
+    const std::vector<DatasetInfo> sets = survey_datasets(file);
+    const DatasetInfo& position = position_info(sets);
+    out.total_rows = position.count;
+    std::vector<std::uint8_t> kept(position.count, 0);
+    {
+      Handle set(H5Dopen2(file, "position", H5P_DEFAULT), H5Dclose);
+      read_slabs<double>(set.get(), position, H5T_NATIVE_DOUBLE, [&](hsize_t r0, hsize_t rows, const double* v) {
+        for (hsize_t r = 0; r < rows; ++r) kept[r0 + r] = keep(v[2 * r], v[2 * r + 1]) ? 1 : 0;
+      });
+    }
+    for (std::size_t r = 0; r < kept.size(); ++r)
+      if (kept[r]) out.rows.push_back(r);
+    for (const bool reals : {true, false})
+      for (const auto& d : sets) {
+        if (d.real != reals) continue;
+        const std::string what = "dataset '" + d.name + "'";
+        Handle set(H5Dopen2(file, d.name.c_str(), H5P_DEFAULT), H5Dclose);
+        if (!set.valid()) fail("cannot open " + what);
+        sum.add(std::string_view(d.name));
+        sum.add(static_cast<long long>(d.count * d.components));
+        out.units[d.name] = d.unit;
+        const std::size_t c = d.components;
+        if (reals) {
+          auto& values = out.real_fields[d.name];
+          out.components[d.name] = static_cast<int>(c);
+          values.reserve(out.rows.size() * c);
+          read_slabs<double>(set.get(), d, H5T_NATIVE_DOUBLE, [&](hsize_t r0, hsize_t rows, const double* v) {
+            for (std::size_t k = 0; k < rows * c; ++k) sum.add(v[k]);
+            for (std::size_t r = 0; r < rows; ++r)
+              if (kept[r0 + r]) values.insert(values.end(), v + r * c, v + (r + 1) * c);
+          });
+        } else {
+          auto& values = out.int_fields[d.name];
+          values.reserve(out.rows.size());
+          read_slabs<long long>(set.get(), d, H5T_NATIVE_LLONG, [&](hsize_t r0, hsize_t rows, const long long* v) {
+            for (std::size_t r = 0; r < rows; ++r) {
+              const std::int32_t value = narrow_int32(v[r], r0 + r, what);
+              sum.add(value);
+              if (kept[r0 + r]) values.push_back(value);
+            }
+          });
+        }
+      }
+  }
+
+  std::int32_t narrow_int32(long long v, std::size_t index, const std::string& what) const {
+    if (v < std::numeric_limits<std::int32_t>::min() || v > std::numeric_limits<std::int32_t>::max())
+      fail(what + " has a value that does not fit in 32 bits at index " + std::to_string(index));
+    return static_cast<std::int32_t>(v);
   }
 
   /// Integer data of any width (h5py writes int64 by default), checked to fit in 32 bits.
@@ -455,12 +593,7 @@ class SnapshotReader {
       fail("cannot read " + what);
     }
     std::vector<std::int32_t> values(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      if (wide[i] < std::numeric_limits<std::int32_t>::min() || wide[i] > std::numeric_limits<std::int32_t>::max()) {
-        fail(what + " has a value that does not fit in 32 bits at index " + std::to_string(i));
-      }
-      values[i] = static_cast<std::int32_t>(wide[i]);
-    }
+    for (std::size_t i = 0; i < count; ++i) values[i] = narrow_int32(wide[i], i, what);
     return values;
   }
 
@@ -510,7 +643,17 @@ std::string snapshot_checksum(const Snapshot& snapshot) {
 
 Snapshot read_snapshot(const fs::path& file) {
   const QuietHdf5Errors quiet;
-  return SnapshotReader(file).read();
+  return SnapshotReader(file).read(nullptr);
+}
+
+Snapshot read_snapshot(const fs::path& file, const RowSelection& keep) {
+  const QuietHdf5Errors quiet;
+  return SnapshotReader(file).read(&keep);
+}
+
+void for_each_position(const fs::path& file, const std::function<void(double x, double y)>& visit) {
+  const QuietHdf5Errors quiet;
+  SnapshotReader(file).positions(visit);
 }
 
 }  // namespace inchm::io

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -66,7 +67,16 @@ struct Snapshot {
   std::map<std::string, int> components;                   ///< per real field
   std::map<std::string, std::vector<std::int32_t>> int_fields;
   std::map<std::string, std::string> units;  ///< "unit" attribute per field ("" if absent)
+  /// Read with a selection (read_snapshot's `keep`): the file's row of each row kept, and the
+  /// file's row count. Without one: empty, and `total_rows` is the row count.
+  std::vector<std::size_t> rows;
+  std::size_t total_rows = 0;
+  /// The file's row of row r of the datasets as read.
+  std::size_t file_row(std::size_t r) const { return rows.empty() ? r : rows[r]; }
 };
+
+/// Which rows of a snapshot to keep, from each particle's position (dataset "position", N x 2).
+using RowSelection = std::function<bool(double x, double y)>;
 
 /// Read a snapshot back (restarts, tests). Throws inchm::InputError located at @p file, naming
 /// what is wrong: not an HDF5 file (a truncated one included), missing or non-numeric
@@ -76,6 +86,16 @@ struct Snapshot {
 /// string attribute and every dataset's values, in name order. Root attributes other than the
 /// four standard ones land in `numbers`/`strings`; a missing "unit_system" reads as "" (unknown).
 Snapshot read_snapshot(const std::filesystem::path& file);
+
+/// The same, keeping only the rows `keep` selects (a distributed run reads its block's
+/// particles). The file is read a slab of rows at a time, so no more than the kept rows and one
+/// slab are held; the checks and the checksum cover every row. The dump must have "position".
+Snapshot read_snapshot(const std::filesystem::path& file, const RowSelection& keep);
+
+/// visit(x, y) for every row of the dataset "position" of a snapshot, a slab at a time (the
+/// blocks of a distributed restart are cut from them). InputError as read_snapshot for a file
+/// that is not a snapshot or has no N x 2 "position"; the rest is checked by the read.
+void for_each_position(const std::filesystem::path& file, const std::function<void(double x, double y)>& visit);
 
 /// The checksum of a snapshot's contents as the reader computes it (attribute "checksum"), for
 /// tools that write a dump another way (the fuzzer's edited dumps).

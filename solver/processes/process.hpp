@@ -53,6 +53,8 @@ class DumpReader {
   /// Split an N x components dataset into particle arrays.
   void split(const std::string& name, const std::vector<std::vector<double>*>& arrays) const;
   const std::vector<std::int32_t>* ints(const std::string& name) const;
+  /// The dump's row of particle p (the dump may be read by block: sim/restore.hpp).
+  std::size_t row(std::size_t p) const { return snap_.file_row(p); }
   /// InputError located at the dump.
   [[noreturn]] void fail(const std::string& what) const;
 

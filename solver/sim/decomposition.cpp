@@ -109,11 +109,11 @@ Decomposition balanced_blocks(const Simulation& sim, int ranks) {
   return blocks_from_counts(g, ranks, columns, rows);
 }
 
-Decomposition seeding_blocks(const Simulation& sim, int ranks) {
+Decomposition blocks_for_positions(const Simulation& sim, int ranks, const PositionWalk& each_position) {
   const Grid& g = sim.grid;
   std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
       rows(static_cast<std::size_t>(g.cells_y()), 0.0);
-  for_each_seed(sim, [&](std::size_t, double x, double y, double) {
+  each_position([&](double x, double y) {
     columns[static_cast<std::size_t>(cell_of(x, g.x_min(), g.h(), g.cells_x()))] += 1.0;
     rows[static_cast<std::size_t>(cell_of(y, g.y_min(), g.h(), g.cells_y()))] += 1.0;
   });

@@ -12,6 +12,7 @@
 /// (Grid::window, moved by locate_particles), and node sums are completed over the ranks after
 /// each scatter by a halo exchange (grid/node_windows.hpp).
 
+#include <functional>
 #include <vector>
 
 namespace inchm {
@@ -32,9 +33,14 @@ struct Decomposition {
 /// summed over sim.comm() (one rank before spread_over: every rank holds every particle).
 Decomposition balanced_blocks(const Simulation& sim, int ranks);
 
-/// The same for the particles the scene's bodies will seed (for_each_seed), before any is
-/// stored: a distributed run seeds by block (every rank counts every particle, stores its own).
-Decomposition seeding_blocks(const Simulation& sim, int ranks);
+/// visit(x, y) for the positions of particles not yet stored.
+using PositionWalk = std::function<void(const std::function<void(double x, double y)>& visit)>;
+
+/// The same for particles not yet stored, at the positions `each_position` visits, on every
+/// rank alike: those the scene's bodies will seed (for_each_seed) or a dump's
+/// (io::for_each_position). A distributed run seeds and reads by block: every rank sees every
+/// position and stores its block's particles only.
+Decomposition blocks_for_positions(const Simulation& sim, int ranks, const PositionWalk& each_position);
 
 /// Keep only the particles `blocks` gives `rank` (every rank held all of them: seeding,
 /// restore), in their order.

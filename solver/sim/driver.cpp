@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <set>
@@ -17,6 +18,7 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "core/fail_together.hpp"
 #include "inchm_revision.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json.hpp"
@@ -518,29 +520,31 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   Baseline base;
   const bool restart = !options.restart_file.empty();
   std::vector<std::string> restart_warnings;
+  // An MPI run seeds or reads by block: every rank sees every particle's position, the blocks
+  // are cut from them, and each rank stores its block's particles only.
   Decomposition blocks;
-  const bool seeded_by_block = !restart && options.initial_state.empty() && options.comm.distributed();
-  if (restart) {
-    restart_warnings = restore(sim, options.restart_file, base, true);
-  } else if (!options.initial_state.empty()) {
-    restore(sim, options.initial_state, base, false);
-  } else if (seeded_by_block) {
-    // An MPI run seeds by block: every rank counts every particle and stores its block's.
-    blocks = seeding_blocks(sim, options.comm.size());
+  const bool by_block = options.comm.distributed();
+  const int rank = options.comm.rank();
+  auto mine = [&](double x, double y) { return blocks.owner(sim, x, y) == rank; };
+  const std::string dump = restart ? options.restart_file : options.initial_state;
+  if (by_block) {
+    inputs_fail_together(options.comm, [&] {
+      blocks = blocks_for_positions(sim, options.comm.size(), [&](const std::function<void(double, double)>& visit) {
+        if (dump.empty()) for_each_seed(sim, [&](std::size_t, double x, double y, double) { visit(x, y); });
+        else io::for_each_position(dump, visit);
+      });
+    });
     sim.spread_over(options.comm);
-    seed_particles(sim, [&](double x, double y) { return blocks.owner(sim, x, y) == options.comm.rank(); });
+  }
+  if (!dump.empty()) {
+    auto notes = restore(sim, dump, base, restart, by_block ? io::RowSelection(mine) : io::RowSelection());
+    if (restart) restart_warnings = std::move(notes);
+    sim.settle_ledger();
   } else {
-    seed_particles(sim);
+    inputs_fail_together(sim.comm(), [&] { seed_particles(sim, by_block ? std::function(mine) : nullptr); });
   }
   if (!restart) base = baseline_of(sim);  // summed over the ranks
-  // An MPI run from a dump: every rank read every particle (the same baseline); each keeps its
-  // block's.
-  GatherScratch gathered;  // the monitors' view of every rank's particles (sim/gather.hpp)
-  if (options.comm.distributed() && !seeded_by_block) {
-    blocks = balanced_blocks(sim, options.comm.size());
-    keep_own_particles(sim, blocks, options.comm.rank());
-    sim.spread_over(options.comm);
-  }
+  GatherScratch gathered;                 // the monitors' view of every rank's particles (sim/gather.hpp)
   const bool speaks = !options.quiet && sim.comm().is_root();
   // Monitors measure from the state this run starts from (a restart starts them afresh).
   auto events = scene_events(sim);  // [[events]] checked against the simulation before anything is written

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "core/fail_together.hpp"
 #include "io/snapshot.hpp"
 #include "processes/process.hpp"
 #include "sim/restart_policy.hpp"
@@ -30,12 +31,12 @@ void restore_particles(Simulation& sim, const DumpReader& dump) {
   for (auto [name, target] : {std::pair{"material", &ps.material}, std::pair{"id", &ps.id}}) {
     if (const auto* values = dump.ints(name)) *target = *values;
     else if (std::string(name) == "id" && !dump.restart())
-      for (std::size_t p = 0; p < n; ++p) ps.id[p] = static_cast<std::int32_t>(p);
+      for (std::size_t p = 0; p < n; ++p) ps.id[p] = static_cast<std::int32_t>(dump.row(p));
     else dump.fail(std::string("dump has no dataset '") + name + "'");
   }
   for (std::size_t p = 0; p < n; ++p)
     if (!(ps.mass[p] > 0 && ps.volume[p] > 0 && ps.density[p] > 0 && ps.half_x[p] > 0 && ps.half_y[p] > 0))
-      dump.fail("particle " + std::to_string(p) + " has a non-positive mass, volume, density or domain");
+      dump.fail("particle " + std::to_string(dump.row(p)) + " has a non-positive mass, volume, density or domain");
   // Every particle on this scene's grid (a restart may bring a new grid) and its domain within
   // the grid's reach (its ghost layers), as locate_particles requires of every step: the first
   // stages and the processes' restore hooks index nodes from positions before any step could
@@ -54,9 +55,9 @@ void restore_particles(Simulation& sim, const DumpReader& dump) {
     dump.fail(std::to_string(off) + " of " + std::to_string(n) + " particles lie outside the grid (x " +
               std::to_string(g.x_min()) + " .. " + std::to_string(g.x_max()) + ", y " + std::to_string(g.y_min()) +
               " .. " + std::to_string(g.y_max()) + " cm) or reach past its " + std::to_string(Grid::kGhost) +
-              " ghost cells, the first: particle " + std::to_string(first) + " at (" + std::to_string(ps.x[first]) +
-              ", " + std::to_string(ps.y[first]) + ") cm with half-widths (" + std::to_string(ps.half_x[first]) + ", " +
-              std::to_string(ps.half_y[first]) + ") cm");
+              " ghost cells, the first: particle " + std::to_string(dump.row(first)) + " at (" +
+              std::to_string(ps.x[first]) + ", " + std::to_string(ps.y[first]) + ") cm with half-widths (" +
+              std::to_string(ps.half_x[first]) + ", " + std::to_string(ps.half_y[first]) + ") cm");
   for (auto m : ps.material)
     if (m < 0 || static_cast<std::size_t>(m) >= sim.materials.size())
       dump.fail("dump refers to material " + std::to_string(m) + " but the scene has " +
@@ -107,8 +108,10 @@ std::vector<std::string> restart_notes(const Simulation& sim, const io::Snapshot
   return notes;
 }
 
-std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart) {
-  const io::Snapshot snap = io::read_snapshot(file);
+std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart,
+                                 const io::RowSelection& keep) {
+  io::Snapshot snap;
+  inputs_fail_together(sim.comm(), [&] { snap = keep ? io::read_snapshot(file, keep) : io::read_snapshot(file); });
   const DumpReader dump(snap, file, restart);
   // A restart continues bit for bit only from a dump known to be whole: this binary's snapshots
   // carry a checksum (format version 2). An initial state may come from another program.
@@ -118,8 +121,12 @@ std::vector<std::string> restore(Simulation& sim, const std::string& file, Basel
               "): it was not written by inchm since 2026-12-23; start from it with --initial-state instead");
   std::vector<std::string> notes;
   if (restart) notes = restart_notes(sim, snap, dump, file);
-  restore_particles(sim, dump);
-  for (const auto& p : sim.processes) p->read_fields(sim, dump);
+  inputs_fail_together(sim.comm(), [&] { restore_particles(sim, dump); });
+  // A process that does a collective in read_fields (the separation's fragment search) checks
+  // its datasets together first.
+  inputs_fail_together(sim.comm(), [&] {
+    for (const auto& p : sim.processes) p->read_fields(sim, dump);
+  });
   sim.particles.resize(sim.particles.size());  // work arrays
   sim.time = snap.attributes.time;
   sim.index_materials();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/snapshot.hpp"
 #include "sim/balance.hpp"
 
 namespace inchm {
@@ -18,6 +19,11 @@ class Simulation;
 /// (restart_policy.hpp). InputError naming the file and what is missing, wrong or may not
 /// change. Returns notes for the log: each allowed change, and a thread count other than the
 /// dump's (the continuation is then not bit for bit).
-std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart);
+///
+/// `keep` (a distributed run reading by block, after Simulation::spread_over): only the
+/// particles it selects are read (io::read_snapshot with a selection); bad input found on any
+/// rank is bad input on every rank (core/fail_together.hpp).
+std::vector<std::string> restore(Simulation& sim, const std::string& file, Baseline& base, bool restart,
+                                 const io::RowSelection& keep = {});
 
 }  // namespace inchm

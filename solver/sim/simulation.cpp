@@ -62,6 +62,14 @@ void Simulation::spread_over(const Communicator& comm) {
   ledger_summed_ = ledger.values();
 }
 
+void Simulation::settle_ledger() {
+  if (!comm_.distributed()) return;
+  std::vector<double>& values = ledger.values();
+  if (!comm_.is_root()) std::fill(values.begin(), values.end(), 0.0);
+  comm_.sum(std::span<double>(values));  // the root's values plus zeros: its bits
+  ledger_summed_ = values;
+}
+
 double Simulation::ledger_total(std::string_view name) const {
   if (!comm_.distributed()) return ledger[name];
   const std::size_t k = ledger.slot(name);

@@ -87,6 +87,10 @@ class Simulation {
   /// From now on this rank holds only its own particles (sim/decomposition.hpp), node sums are
   /// summed over `comm`, and the ledger is the run's total as of the last step's end.
   void spread_over(const Communicator& comm);
+  /// After a set-up by block on every rank (a restore after spread_over): the root's ledger,
+  /// the dump's totals and any term the set-up booked there, becomes every rank's, and the
+  /// totals from which the steps' increments are summed.
+  void settle_ledger();
   /// The run's total of a ledger term now, over every rank: its value at the last step's end
   /// plus every rank's increments since. Collective in a distributed run.
   double ledger_total(std::string_view name) const;

@@ -75,6 +75,19 @@ struct Sample {
   std::vector<std::int32_t> material;
 };
 
+/// One density (row `row` of `rows`) one ulp up, in place: HDF5 itself sees a valid file.
+void nudge_density(const fs::path& file, std::size_t rows, std::size_t row) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t set = H5Dopen2(f, "density", H5P_DEFAULT);
+  std::vector<double> density(rows);
+  ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
+  density[row] = std::nextafter(density[row], 10.0);
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
+  H5Dclose(set);
+  H5Fclose(f);
+}
+
 /// The what() of the InputError that reading @p file throws, or "" if none is thrown.
 std::string read_error(const fs::path& file) {
   try {
@@ -291,16 +304,7 @@ TEST_F(SnapshotIo, ChangedValueIsCaughtByTheChecksum) {
   const fs::path file = dir_ / "changed.h5";
   const Sample sample(5);
   write_snapshot(file, {}, sample.fields(), sample.int_fields());
-  // One density one ulp up, in place: HDF5 itself sees a valid file.
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  ASSERT_GE(f, 0);
-  const hid_t set = H5Dopen2(f, "density", H5P_DEFAULT);
-  std::vector<double> density(5);
-  ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
-  density[3] = std::nextafter(density[3], 10.0);
-  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, density.data()), 0);
-  H5Dclose(set);
-  H5Fclose(f);
+  nudge_density(file, 5, 3);
   const std::string message = read_error(file);
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("checksum mismatch"), std::string::npos) << message;
@@ -513,3 +517,58 @@ TEST_F(SnapshotIo, ComponentArraysWriteTheInterleavedDataset) {
   EXPECT_THROW(write_snapshot(dir_ / "bad.h5", attributes, {{"position", nullptr, 3, 2, "cm", {x.data()}}}, {}),
                std::runtime_error);
 }
+
+namespace {
+
+/// Reading by block (a distributed restart): the rows a selection keeps, in file order, with
+/// the file row of each; the checksum still covers every row. 70 000 rows span two slabs.
+TEST_F(SnapshotIo, ASelectionReadsItsRowsAndChecksEveryRow) {
+  const fs::path file = dir_ / "blocks.h5";
+  const Sample sample(70000);
+  write_snapshot(file, {}, sample.fields(), sample.int_fields());
+  const Snapshot whole = read_snapshot(file);
+  auto right_half = [](double x, double) { return x >= 3500.0; };  // x = 0.1 row
+  const Snapshot part = read_snapshot(file, right_half);
+  EXPECT_TRUE(part.attributes.checksum_verified);
+  EXPECT_EQ(part.total_rows, 70000u);
+  ASSERT_EQ(part.rows.size(), 35000u);
+  EXPECT_EQ(part.rows.front(), 35000u);
+  EXPECT_EQ(part.file_row(1), 35001u);
+  for (const auto& [name, values] : whole.real_fields) {
+    const int c = whole.components.at(name);
+    const auto& got = part.real_fields.at(name);
+    ASSERT_EQ(got.size(), part.rows.size() * static_cast<std::size_t>(c)) << name;
+    for (std::size_t r = 0; r < part.rows.size(); r += 997)
+      for (int k = 0; k < c; ++k) EXPECT_EQ(got[r * c + k], values[part.rows[r] * c + k]) << name << " row " << r;
+  }
+  const auto& material = part.int_fields.at("material");
+  ASSERT_EQ(material.size(), part.rows.size());
+  EXPECT_EQ(material[10], whole.int_fields.at("material")[part.rows[10]]);
+  std::size_t visited = 0;
+  double sum_x = 0.0;
+  for_each_position(file, [&](double x, double) { ++visited, sum_x += x; });
+  EXPECT_EQ(visited, 70000u);
+  EXPECT_DOUBLE_EQ(sum_x, 0.1 * 69999.0 * 70000.0 / 2.0);
+  // A value changed in a row the selection leaves out is still caught.
+  nudge_density(file, 70000, 5);
+  try {
+    read_snapshot(file, right_half);
+    ADD_FAILURE() << "a changed value outside the selection was not caught";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SnapshotIo, ASelectionNeedsPositions) {
+  const fs::path file = dir_ / "no_position.h5";
+  const Sample sample(3);
+  write_snapshot(file, {}, {sample.fields()[1]}, {});
+  try {
+    read_snapshot(file, [](double, double) { return true; });
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no dataset 'position'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

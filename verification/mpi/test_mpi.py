@@ -130,7 +130,7 @@ def test_repeats_bit_for_bit(tmp_path):
 
 def test_restarts_across_rank_counts(tmp_path):
     """Serial 80 steps against: 2 ranks 40 steps then serial 40 from their dump, and serial 40
-    then 3 ranks 40 (a restart reads every particle and keeps its block's)."""
+    then 3 ranks 40 (a restart on several ranks reads its block's particles only)."""
     scene = VERIFICATION / "fracture/pulled_separated.toml"
     whole = tmp_path / "whole"
     assert cr.run_serial(scene, whole, 1, ["run.max_steps=80"]).returncode == 0
@@ -150,6 +150,47 @@ def test_restarts_across_rank_counts(tmp_path):
         CASE.metric(f"restart_{label}_difference", worst, "1", f"restart {label} against 80 serial steps")
         assert CASE.gate(f"restart_{label}_agrees", worst, "<=", AGREEMENT_GATE, f"restart {label}")
         assert cr.summary(out)["steps"] == 80
+
+
+def test_an_initial_state_read_by_block_agrees_with_serial(tmp_path):
+    """--initial-state on 2 ranks: each reads its block's rows of the dump (the rest only for the
+    checks and the checksum); 40 steps from it against serial from the same dump."""
+    scene = VERIFICATION / "sod/sod_x.toml"
+    first = tmp_path / "first"
+    assert cr.run_serial(scene, first, 1, ["run.max_steps=30"]).returncode == 0
+    dump = ["--initial-state", str(cr.last_snapshot_path(first))]
+    serial, mpi = tmp_path / "serial", tmp_path / "np2"
+    assert cr.run_serial(scene, serial, 1, ["run.max_steps=40"], dump).returncode == 0
+    r = cr.run_mpi(scene, mpi, 2, 1, ["run.max_steps=40"], dump)
+    assert r.returncode == 0, r.stderr[-3000:]
+    d = cr.field_differences(cr.last_snapshot_path(serial), cr.last_snapshot_path(mpi))
+    assert d["same_ids"]
+    worst = max(d["fields"].values())
+    CASE.metric("initial_state_np2_difference", worst, "1", "an initial state read by block, 2 ranks, 40 steps")
+    assert CASE.gate("initial_state_np2_agrees", worst, "<=", AGREEMENT_GATE, "initial state read by block")
+    assert min(cr.summary(mpi)["decomposition"]["particles_per_rank"]) > 0
+
+
+def test_a_bad_particle_in_one_block_is_bad_input_on_every_rank(tmp_path):
+    """A dump read by block: the rank whose block holds the bad particle finds it; every rank
+    stops with exit 2, and the error (naming the dump's row) is said once."""
+    import h5py
+    scene = VERIFICATION / "sod/sod_x.toml"
+    first = tmp_path / "first"
+    assert cr.run_serial(scene, first, 1, ["run.max_steps=10"]).returncode == 0
+    bad = tmp_path / "bad.h5"
+    shutil.copy(cr.last_snapshot_path(first), bad)
+    with h5py.File(bad, "r+") as f:
+        del f.attrs["checksum"]  # an edited dump, as another tool would leave it
+        x = f["position"][:, 0]
+        row = int(np.argmax(x))  # in the last block along x
+        mass = f["mass"][...]
+        mass[row] = -1.0
+        f["mass"][...] = mass
+    r = cr.run_mpi(scene, tmp_path / "out", 2, 1, [], ["--initial-state", str(bad)])
+    assert r.returncode == 2, r.stderr[-3000:]
+    message = f"particle {row} has a non-positive mass"
+    assert r.stderr.count(message) == 1, r.stderr
 
 
 def test_a_failure_stops_every_rank_with_a_dump(tmp_path):

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "core/fail_together.hpp"
 #include "fracture/fragments.hpp"
 #include "scene/scene.hpp"
 #include "sim/gather.hpp"
@@ -136,19 +137,22 @@ class SeparationProcess final : public Process {
   }
 
   void read_fields(Simulation& sim, const DumpReader& dump) const override {
-    if (dump.has("body")) {
-      body_ = dump.reals("body", 1);
-      // Each value is a body's index (a velocity field at the start): assign() casts it to an
-      // integer and indexes with it.
-      for (std::size_t p = 0; p < body_.size(); ++p)
-        if (!(body_[p] >= 0 && body_[p] < sim.grid.fields() && body_[p] == std::floor(body_[p])))
-          dump.fail("dataset 'body' has " + std::to_string(body_[p]) + " at particle " + std::to_string(p) +
-                    "; expected a body index 0.." + std::to_string(sim.grid.fields() - 1));
-    } else {
-      if (dump.restart()) dump.fail("restart dump has no dataset 'body' ([contact] fields = \"fragments\")");
-      // An initial state: the velocity field it gives is the body.
-      body_.assign(sim.particles.field.begin(), sim.particles.field.end());
-    }
+    // Checked on every rank before the search below, a collective in a distributed run.
+    inputs_fail_together(sim.comm(), [&] {
+      if (dump.has("body")) {
+        body_ = dump.reals("body", 1);
+        // Each value is a body's index (a velocity field at the start): assign() casts it to an
+        // integer and indexes with it.
+        for (std::size_t p = 0; p < body_.size(); ++p)
+          if (!(body_[p] >= 0 && body_[p] < sim.grid.fields() && body_[p] == std::floor(body_[p])))
+            dump.fail("dataset 'body' has " + std::to_string(body_[p]) + " at particle " + std::to_string(dump.row(p)) +
+                      "; expected a body index 0.." + std::to_string(sim.grid.fields() - 1));
+      } else {
+        if (dump.restart()) dump.fail("restart dump has no dataset 'body' ([contact] fields = \"fragments\")");
+        // An initial state: the velocity field it gives is the body.
+        body_.assign(sim.particles.field.begin(), sim.particles.field.end());
+      }
+    });
     assign(sim);
   }
 
