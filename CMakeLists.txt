@@ -11,6 +11,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+# Distributed memory with MPI (docs/mpi.md; scripts/test builds it in build-mpi/). Its build
+# takes the parallel HDF5 (libhdf5-openmpi-dev) where there is one: every rank then writes its
+# rows of a snapshot (solver/io/snapshot.hpp); the serial build keeps the serial HDF5.
+option(INCHM_MPI "Build with MPI domain decomposition (OpenMPI)" OFF)
+if(INCHM_MPI)
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(GTest REQUIRED)
@@ -37,8 +44,6 @@ add_compile_options(-ffp-contract=off)
 #                        tests/fuzz (scripts/fuzz)
 option(INCHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INCHM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
-# Distributed memory with MPI (docs/mpi.md; scripts/test builds it in build-mpi/).
-option(INCHM_MPI "Build with MPI domain decomposition (OpenMPI)" OFF)
 if(INCHM_SANITIZE OR INCHM_FUZZ)
   set(INCHM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${INCHM_SANITIZERS} -g)

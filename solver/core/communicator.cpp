@@ -31,6 +31,10 @@ template <>
 MPI_Datatype type_of<std::int32_t>() {
   return MPI_INT32_T;
 }
+template <>
+MPI_Datatype type_of<std::uint64_t>() {
+  return MPI_UINT64_T;
+}
 
 template <class T>
 void allreduce(std::intptr_t h, std::span<T> v, MPI_Op op) {
@@ -117,6 +121,10 @@ void Communicator::sum(std::span<long> v) const {
   const Timed timed(*this);
   if (distributed()) allreduce(handle_, v, MPI_SUM);
 }
+void Communicator::sum(std::span<std::uint64_t> v) const {
+  const Timed timed(*this);
+  if (distributed()) allreduce(handle_, v, MPI_SUM);
+}
 long Communicator::max(long v) const {
   const Timed timed(*this);
   if (distributed()) allreduce(handle_, std::span<long>(&v, 1), MPI_MAX);
@@ -176,6 +184,7 @@ void Communicator::sum(std::span<double>) const {}
 void Communicator::max(std::span<double>) const {}
 void Communicator::min(std::span<double>) const {}
 void Communicator::sum(std::span<long>) const {}
+void Communicator::sum(std::span<std::uint64_t>) const {}
 long Communicator::max(long v) const { return v; }
 template <class T>
 void Communicator::gather_into(std::span<const T> v, std::vector<T>& out, std::vector<int>* counts, bool) const {

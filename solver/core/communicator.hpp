@@ -40,6 +40,8 @@ class Communicator {
   void max(std::span<double> values) const;
   void min(std::span<double> values) const;
   void sum(std::span<long> values) const;
+  /// Sums modulo 2^64 (combinable checksums: io/checksum.hpp).
+  void sum(std::span<std::uint64_t> values) const;
   double sum(double v) const;
   double max(double v) const;
   double min(double v) const;
@@ -70,6 +72,10 @@ class Communicator {
   std::vector<std::int32_t> exchange(const std::vector<std::vector<std::int32_t>>& send) const;
 
   void barrier() const;
+
+  /// The MPI_Comm as an integer, for a library that takes one (parallel HDF5); 0 on a serial
+  /// build.
+  std::intptr_t native_handle() const { return handle_; }
 
   /// Wall seconds this rank spent in the collectives so far, waiting included, and their count
   /// (shared by every copy of a communicator made by world()).

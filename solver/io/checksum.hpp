@@ -28,15 +28,38 @@ class Checksum {
     add(static_cast<std::uint64_t>(s.size()));
     for (unsigned char c : s) add(static_cast<std::uint64_t>(c));
   }
-  /// "v2:" and 16 hex digits: the scheme is named so that another can replace it later.
-  std::string text() const {
+  /// The scheme's name, ':' and 16 hex digits: "v2" (every value in order) or "v3" (each
+  /// dataset's values entered as the sum of their shares, value_share below).
+  std::string text(const char* scheme = "v2") const {
     char buf[24];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
-    return std::string("v2:") + buf;
+    return std::string(scheme) + ":" + buf;
   }
 
  private:
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
 };
+
+/// splitmix64's finaliser: every input bit reaches every output bit.
+inline std::uint64_t mix64(std::uint64_t z) {
+  z ^= z >> 30;
+  z *= 0xbf58476d1ce4e5b9ULL;
+  z ^= z >> 27;
+  z *= 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// Scheme v3 (snapshots written by several ranks at once): value k of a dataset contributes
+/// value_share(k, bits); the shares of disjoint rows add (mod 2^64) to the dataset's sum in any
+/// order, so each rank sums its own rows and one sum over the ranks completes it.
+inline std::uint64_t value_share(std::uint64_t index, std::uint64_t bits) {
+  return mix64(bits + mix64(index + 0x9e3779b97f4a7c15ULL));
+}
+inline std::uint64_t value_share(std::uint64_t index, double v) {
+  return value_share(index, std::bit_cast<std::uint64_t>(v));
+}
+inline std::uint64_t value_share(std::uint64_t index, std::int32_t v) {
+  return value_share(index, static_cast<std::uint64_t>(static_cast<std::uint32_t>(v)));
+}
 
 }  // namespace inchm::io

@@ -7,12 +7,17 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
 
 #include "core/errors.hpp"
 #include "io/checksum.hpp"
+
+#ifdef INCHM_PARALLEL_HDF5
+#include <mpi.h>
+#endif
 
 namespace inchm::io {
 
@@ -116,9 +121,49 @@ std::string contents_checksum(const SnapshotAttributes& a, const std::map<std::s
   return c.text();
 }
 
+/// Scheme v3: the sum of the shares of values `v`, the first being value `first` of its dataset.
+template <class T>
+std::uint64_t share_sum(const Values<T>& v, std::size_t first) {
+  std::uint64_t sum = 0;
+  for (std::size_t k = 0; k < v.size; ++k) sum += value_share(first + k, v.at(k));
+  return sum;
+}
+
+/// A dataset's entry in a v3 checksum: its name, its value count in the file and its share sum.
+struct DatasetSum {
+  std::string name;
+  std::uint64_t values = 0, sum = 0;
+};
+
+/// The v3 checksum: attributes, then per dataset (real ones by name, then integer ones) its
+/// name, value count and share sum.
+std::string combined_checksum(const SnapshotAttributes& a, const std::vector<DatasetSum>& datasets) {
+  Checksum c;
+  add_attributes(c, a);
+  for (const auto& d : datasets) {
+    c.add(std::string_view(d.name));
+    c.add(static_cast<long long>(d.values));
+    c.add(d.sum);
+  }
+  return c.text("v3");
+}
+
+/// The v3 checksum of a snapshot held whole.
+std::string v3_checksum(const Snapshot& snapshot) {
+  std::vector<DatasetSum> sums;
+  for (const auto& [name, v] : snapshot.real_fields)
+    sums.push_back({name, v.size(), share_sum(Values<double>{v.data(), v.size()}, 0)});
+  for (const auto& [name, v] : snapshot.int_fields)
+    sums.push_back({name, v.size(), share_sum(Values<std::int32_t>{v.data(), v.size()}, 0)});
+  return combined_checksum(snapshot.attributes, sums);
+}
+
 class SnapshotWriter {
  public:
   SnapshotWriter(const fs::path& final_file, const fs::path& tmp_file) : final_(final_file), tmp_(tmp_file) {}
+  /// Every rank of `comm` writes its rows of one file (parallel HDF5).
+  SnapshotWriter(const fs::path& final_file, const fs::path& tmp_file, const Communicator& comm, const RowsOfRank& rows)
+      : final_(final_file), tmp_(tmp_file), comm_(&comm), rows_(rows) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("cannot write snapshot '" + final_.string() + "': " + what);
@@ -166,7 +211,12 @@ class SnapshotWriter {
 
   void write(const SnapshotAttributes& attributes, const std::vector<FieldView>& fields,
              const std::vector<IntFieldView>& int_fields) const {
-    Handle file(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    Handle access(comm_ ? H5Pcreate(H5P_FILE_ACCESS) : H5I_INVALID_HID, H5Pclose);
+#ifdef INCHM_PARALLEL_HDF5
+    if (comm_ && H5Pset_fapl_mpio(access.get(), reinterpret_cast<MPI_Comm>(comm_->native_handle()), MPI_INFO_NULL) < 0)
+      fail("cannot set up parallel HDF5");
+#endif
+    Handle file(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, comm_ ? access.get() : H5P_DEFAULT), H5Fclose);
     if (!file.valid()) fail("cannot create '" + tmp_.string() + "'");
 
     write_number(file.get(), "time", attributes.time);
@@ -176,14 +226,16 @@ class SnapshotWriter {
     write_string(file.get(), "revision", attributes.revision);
     for (const auto& [key, value] : attributes.numbers) write_number(file.get(), key, value);
     for (const auto& [key, value] : attributes.strings) write_string(file.get(), key, value);
-    const long long version = kSnapshotFormatVersion;
+    const long long version = comm_ ? kParallelSnapshotFormatVersion : kSnapshotFormatVersion;
     write_scalar(file.get(), "format_version", H5T_STD_I64LE, H5T_NATIVE_LLONG, &version);
     std::map<std::string, Values<double>> reals;
     std::map<std::string, Values<std::int32_t>> ints;
     for (const auto& f : fields)
       reals[f.name] = {f.data, f.count * static_cast<std::size_t>(f.components), f.parts.empty() ? nullptr : &f.parts};
     for (const auto& f : int_fields) ints[f.name] = {f.data, f.count};
-    write_string(file.get(), "checksum", contents_checksum(attributes, reals, ints));
+    write_string(
+        file.get(), "checksum",
+        comm_ ? parallel_checksum(attributes, fields, reals, ints) : contents_checksum(attributes, reals, ints));
 
     for (const auto& f : fields) {
       const auto components = static_cast<hsize_t>(f.components);
@@ -226,27 +278,74 @@ class SnapshotWriter {
   /// Rank 1 when @p components is 0, else rank 2 (count × components).
   void write_dataset(hid_t file, const std::string& name, std::size_t count, hsize_t components, hid_t file_type,
                      hid_t memory_type, const void* data, const std::string& unit) const {
-    const hsize_t dims[2] = {static_cast<hsize_t>(count), components};
+    const hsize_t dims[2] = {comm_ ? static_cast<hsize_t>(rows_.total_rows) : static_cast<hsize_t>(count), components};
     Handle space(H5Screate_simple(components == 0 ? 1 : 2, dims, nullptr), H5Sclose);
     Handle set(H5Dcreate2(file, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
     if (!set.valid()) fail("cannot create dataset '" + name + "'");
-    // An empty selection with a null buffer is not worth HDF5's special cases: just skip it.
-    if (count > 0 && H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    if (comm_) {
+      write_rows(set.get(), space.get(), name, count, 0, components == 0 ? 1 : components, memory_type, data);
+    } else if (count > 0 && H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+      // (An empty selection with a null buffer is not worth HDF5's special cases: skipped.)
       fail("cannot write dataset '" + name + "'");
     }
     write_string(set.get(), "unit", unit);
+  }
+
+  /// Parallel: this rank's rows, columns [column, column + columns) of them, from `data`
+  /// (count x columns values), in one collective write; a rank with no rows takes part with an
+  /// empty selection.
+  void write_rows(hid_t set, hid_t space, const std::string& name, std::size_t count, hsize_t column, hsize_t columns,
+                  hid_t memory_type, const void* data) const {
+    const hsize_t values = static_cast<hsize_t>(count) * columns, one = 1;
+    Handle memory(H5Screate_simple(1, values > 0 ? &values : &one, nullptr), H5Sclose);
+    const hsize_t start[2] = {static_cast<hsize_t>(rows_.first_row), column}, size[2] = {count, columns};
+    const bool selected = values > 0 ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, size, nullptr) >= 0
+                                     : H5Sselect_none(space) >= 0 && H5Sselect_none(memory.get()) >= 0;
+    Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+#ifdef INCHM_PARALLEL_HDF5
+    if (H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE) < 0) fail("cannot set up a collective write");
+#endif
+    const double none = 0.0;  // a rank with no rows still passes a buffer
+    if (!selected || H5Dwrite(set, memory_type, memory.get(), space, transfer.get(), values > 0 ? data : &none) < 0)
+      fail("cannot write dataset '" + name + "'");
+  }
+
+  /// The v3 checksum of the whole file: this rank's share sums, summed over the ranks.
+  std::string parallel_checksum(const SnapshotAttributes& attributes, const std::vector<FieldView>& fields,
+                                const std::map<std::string, Values<double>>& reals,
+                                const std::map<std::string, Values<std::int32_t>>& ints) const {
+    std::map<std::string, int> components;
+    for (const auto& f : fields) components[f.name] = f.components;
+    std::vector<DatasetSum> sums;
+    for (const auto& [name, v] : reals) {
+      const auto c = static_cast<std::size_t>(components.at(name));
+      sums.push_back({name, rows_.total_rows * c, share_sum(v, rows_.first_row * c)});
+    }
+    for (const auto& [name, v] : ints) sums.push_back({name, rows_.total_rows, share_sum(v, rows_.first_row)});
+    std::vector<std::uint64_t> partial(sums.size());
+    for (std::size_t k = 0; k < sums.size(); ++k) partial[k] = sums[k].sum;
+    comm_->sum(std::span<std::uint64_t>(partial));
+    for (std::size_t k = 0; k < sums.size(); ++k) sums[k].sum = partial[k];
+    return combined_checksum(attributes, sums);
   }
 
   /// An N x C dataset from C arrays of N values (FieldView::parts): each written into its column
   /// of the file's dataset (a strided selection), so no interleaved copy is made.
   void write_component_dataset(hid_t file, const FieldView& f) const {
     const hsize_t n = f.count, c = f.parts.size();
-    const hsize_t dims[2] = {n, c};
+    const hsize_t dims[2] = {comm_ ? static_cast<hsize_t>(rows_.total_rows) : n, c};
     Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
     Handle set(H5Dcreate2(file, f.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose);
     if (!set.valid()) fail("cannot create dataset '" + f.name + "'");
-    if (n > 0) {
+    if (comm_) {
+      // One contiguous block of rows per rank: a strided column at a time made MPI-IO's
+      // collective writes 3x slower than the whole run (coarse EFP, 2 ranks: 4.5 s a snapshot).
+      std::vector<double> rows(n * c);
+      for (hsize_t r = 0; r < n; ++r)
+        for (hsize_t k = 0; k < c; ++k) rows[r * c + k] = f.parts[k][r];
+      write_rows(set.get(), space.get(), f.name, n, 0, c, H5T_NATIVE_DOUBLE, rows.data());
+    } else if (n > 0) {
       Handle memory(H5Screate_simple(1, &n, nullptr), H5Sclose);
       for (hsize_t k = 0; k < c; ++k) {
         const hsize_t start[2] = {0, k}, count[2] = {n, 1};
@@ -260,6 +359,8 @@ class SnapshotWriter {
 
   fs::path final_;
   fs::path tmp_;
+  const Communicator* comm_ = nullptr;  ///< parallel: every rank writes its rows
+  RowsOfRank rows_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -282,10 +383,13 @@ class SnapshotReader {
       if (checksum) verify(snapshot, *checksum);
       return snapshot;
     }
-    Checksum sum;
+    Checksum sum;  // v2: every value in order
     add_attributes(sum, snapshot.attributes);
-    read_selected(file.get(), snapshot, *keep, sum);
-    if (checksum) compare(sum.text(), *checksum, snapshot);
+    std::vector<DatasetSum> shares;  // v3
+    read_selected(file.get(), snapshot, *keep, sum, shares);
+    if (checksum)
+      compare(checksum->rfind("v3:", 0) == 0 ? combined_checksum(snapshot.attributes, shares) : sum.text(), *checksum,
+              snapshot);
     return snapshot;
   }
 
@@ -319,7 +423,7 @@ class SnapshotReader {
   }
 
   void verify(Snapshot& snapshot, const std::string& stored) const {
-    compare(snapshot_checksum(snapshot), stored, snapshot);
+    compare(stored.rfind("v3:", 0) == 0 ? v3_checksum(snapshot) : snapshot_checksum(snapshot), stored, snapshot);
   }
 
   void compare(const std::string& computed, const std::string& stored, Snapshot& snapshot) const {
@@ -356,9 +460,9 @@ class SnapshotReader {
         have_step = true;
       } else if (name == "format_version") {
         if (!number || *number != std::floor(*number) || *number < 1) fail("attribute 'format_version' is not >= 1");
-        if (*number > kSnapshotFormatVersion)
+        if (*number > kParallelSnapshotFormatVersion)
           fail("format version " + std::to_string(static_cast<long>(*number)) + " is newer than this binary reads (" +
-               std::to_string(kSnapshotFormatVersion) + ")");
+               std::to_string(kParallelSnapshotFormatVersion) + ")");
         out.format_version = static_cast<int>(*number);
       } else if (name == "checksum") {
         if (!text) fail("attribute 'checksum' is not a string");
@@ -534,7 +638,8 @@ class SnapshotReader {
 
   /// The rows `keep` selects of every dataset, a slab at a time; `sum` gets every value, kept
   /// or not, in the checksum's order (real datasets by name, then integer ones).
-  void read_selected(hid_t file, Snapshot& out, const RowSelection& keep, Checksum& sum) const {
+  void read_selected(hid_t file, Snapshot& out, const RowSelection& keep, Checksum& sum,
+                     std::vector<DatasetSum>& shares) const {
     const std::vector<DatasetInfo> sets = survey_datasets(file);
     const DatasetInfo& position = position_info(sets);
     out.total_rows = position.count;
@@ -557,12 +662,13 @@ class SnapshotReader {
         sum.add(static_cast<long long>(d.count * d.components));
         out.units[d.name] = d.unit;
         const std::size_t c = d.components;
+        DatasetSum& share = shares.emplace_back(DatasetSum{d.name, d.count * d.components, 0});
         if (reals) {
           auto& values = out.real_fields[d.name];
           out.components[d.name] = static_cast<int>(c);
           values.reserve(out.rows.size() * c);
           read_slabs<double>(set.get(), d, H5T_NATIVE_DOUBLE, [&](hsize_t r0, hsize_t rows, const double* v) {
-            for (std::size_t k = 0; k < rows * c; ++k) sum.add(v[k]);
+            for (std::size_t k = 0; k < rows * c; ++k) sum.add(v[k]), share.sum += value_share(r0 * c + k, v[k]);
             for (std::size_t r = 0; r < rows; ++r)
               if (kept[r0 + r]) values.insert(values.end(), v + r * c, v + (r + 1) * c);
           });
@@ -573,6 +679,7 @@ class SnapshotReader {
             for (std::size_t r = 0; r < rows; ++r) {
               const std::int32_t value = narrow_int32(v[r], r0 + r, what);
               sum.add(value);
+              share.sum += value_share(r0 + r, value);
               if (kept[r0 + r]) values.push_back(value);
             }
           });
@@ -639,6 +746,25 @@ std::string snapshot_checksum(const Snapshot& snapshot) {
   for (const auto& [name, v] : snapshot.real_fields) reals[name] = {v.data(), v.size()};
   for (const auto& [name, v] : snapshot.int_fields) ints[name] = {v.data(), v.size()};
   return contents_checksum(snapshot.attributes, reals, ints);
+}
+
+void write_snapshot(const fs::path& file, const SnapshotAttributes& attributes, const std::vector<FieldView>& fields,
+                    const std::vector<IntFieldView>& int_fields, const Communicator& comm, const RowsOfRank& rows) {
+  if (!kParallelSnapshots) throw std::logic_error("write_snapshot: this build has no parallel HDF5");
+  const QuietHdf5Errors quiet;
+  fs::path tmp = file;
+  tmp += ".tmp";
+  const SnapshotWriter writer(file, tmp, comm, rows);
+  writer.validate(attributes, fields, int_fields);
+  // A failure here on one rank ends the run on every rank (app/main.cpp: MPI_Abort).
+  writer.write(attributes, fields, int_fields);
+  comm.barrier();  // every rank has closed the file
+  if (comm.is_root()) {
+    std::error_code ec;
+    fs::rename(tmp, file, ec);
+    if (ec) writer.fail("cannot rename '" + tmp.string() + "' into place: " + ec.message());
+  }
+  comm.barrier();
 }
 
 Snapshot read_snapshot(const fs::path& file) {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/communicator.hpp"
+
 namespace inchm::io {
 
 /// A real field to write, borrowed from the caller: row-major @c count × @c components.
@@ -38,6 +40,16 @@ struct IntFieldView {
 /// The layout version this binary writes (attribute "format_version"). 2: adds the checksum.
 /// Files without the attribute are version 1 (before 2026-12-23) or another program's.
 constexpr int kSnapshotFormatVersion = 2;
+/// Written by several ranks at once (parallel HDF5): the same layout with a checksum that
+/// combines per rank ("v3", io/checksum.hpp). The newest version the reader reads.
+constexpr int kParallelSnapshotFormatVersion = 3;
+/// Whether this build writes snapshots with parallel HDF5 (an MPI build against
+/// libhdf5-openmpi-dev): write_snapshot with a communicator below.
+#ifdef INCHM_PARALLEL_HDF5
+constexpr bool kParallelSnapshots = true;
+#else
+constexpr bool kParallelSnapshots = false;
+#endif
 
 /// File-level attributes of a snapshot.
 struct SnapshotAttributes {
@@ -59,6 +71,20 @@ struct SnapshotAttributes {
 /// error); the .tmp file is removed. HDF5's own error printing is silenced meanwhile.
 void write_snapshot(const std::filesystem::path& file, const SnapshotAttributes& attributes,
                     const std::vector<FieldView>& fields, const std::vector<IntFieldView>& int_fields);
+
+/// This rank's rows of a snapshot written by every rank at once: rows [first_row, first_row +
+/// its fields' count) of datasets of total_rows rows.
+struct RowsOfRank {
+  std::size_t first_row = 0, total_rows = 0;
+};
+
+/// The same file written by every rank of `comm` at once (kParallelSnapshots only; elsewhere it
+/// throws std::logic_error): each passes its rows, the attributes alike on every rank; format
+/// version 3, whose checksum each rank computes over its rows and one sum over the ranks
+/// completes. Collective; the root renames the file into place.
+void write_snapshot(const std::filesystem::path& file, const SnapshotAttributes& attributes,
+                    const std::vector<FieldView>& fields, const std::vector<IntFieldView>& int_fields,
+                    const Communicator& comm, const RowsOfRank& rows);
 
 /// A snapshot read back into memory.
 struct Snapshot {

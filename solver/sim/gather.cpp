@@ -46,43 +46,37 @@ void swap_contents(ParticleStore& a, ParticleStore& b) {
   a.field.swap(b.field);
 }
 
-void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everywhere, std::vector<std::size_t>* where,
-                      Gathered which) {
-  const Communicator& comm = sim.comm();
-  auto& ps = const_cast<ParticleStore&>(sim.particles);  // read only: for_each_real_field is not const
+namespace {
+
+/// Particle p packed: its carried real fields, then id, material (and velocity field).
+void pack_particle(const ParticleStore& ps, const std::vector<std::vector<double>*>& sent, std::size_t p,
+                   std::vector<double>& reals, std::vector<std::int32_t>& ints) {
+  for (const auto* f : sent) reals.push_back((*f)[p]);
+  ints.push_back(ps.id[p]);
+  ints.push_back(ps.material[p]);
+  if (ps.has_fields) ints.push_back(ps.field[p]);
+}
+
+/// scratch.store from the packed particles in scratch.all_reals / all_ints, ordered by id;
+/// scratch.slot_of_id[id - scratch.lowest_id] is then each id's place in it.
+void unpack_by_id(const ParticleStore& ps, GatherScratch& scratch, Gathered which, std::size_t real_fields,
+                  std::size_t int_fields) {
   ParticleStore& out = scratch.store;
-  const std::size_t n = ps.size();
-  const auto sent = carried_fields(ps, which);
-  const std::size_t real_fields = sent.size();
-  const std::size_t int_fields = ps.has_fields ? 3 : 2;
-  auto& reals = scratch.reals;
-  auto& ints = scratch.ints;
-  reals.resize(n * real_fields);
-  ints.resize(n * int_fields);
-  for (std::size_t p = 0; p < n; ++p) {
-    for (std::size_t k = 0; k < real_fields; ++k) reals[p * real_fields + k] = (*sent[k])[p];
-    ints[p * int_fields] = ps.id[p];
-    ints[p * int_fields + 1] = ps.material[p];
-    if (ps.has_fields) ints[p * int_fields + 2] = ps.field[p];
-  }
-  auto& all_reals = scratch.all_reals;
-  auto& all_ints = scratch.all_ints;
-  if (everywhere) {
-    comm.all_gather(std::span<const double>(reals), all_reals);
-    comm.all_gather(std::span<const std::int32_t>(ints), all_ints, &scratch.counts);
-  } else {
-    comm.gather_to_root(std::span<const double>(reals), all_reals);
-    comm.gather_to_root(std::span<const std::int32_t>(ints), all_ints);
-  }
+  const auto& all_reals = scratch.all_reals;
+  const auto& all_ints = scratch.all_ints;
   const std::size_t total = all_ints.size() / int_fields;
   // Ids are unique and dense (seeding numbers them 0.., splitting continues after the largest):
-  // a table by id orders them in O(N + largest id), no comparison sort.
-  std::int32_t largest = -1;
-  for (std::size_t q = 0; q < total; ++q) largest = std::max(largest, all_ints[q * int_fields]);
+  // a table by id orders them in O(N + id range), no comparison sort.
+  std::int32_t lowest = total > 0 ? all_ints[0] : 0, largest = -1;
+  for (std::size_t q = 0; q < total; ++q) {
+    lowest = std::min(lowest, all_ints[q * int_fields]);
+    largest = std::max(largest, all_ints[q * int_fields]);
+  }
+  scratch.lowest_id = lowest;
   auto& slot_of_id = scratch.slot_of_id;
-  slot_of_id.assign(static_cast<std::size_t>(largest) + 1, -1);
+  slot_of_id.assign(total > 0 ? static_cast<std::size_t>(largest - lowest) + 1 : 0, -1);
   for (std::size_t q = 0; q < total; ++q)
-    slot_of_id[static_cast<std::size_t>(all_ints[q * int_fields])] = static_cast<std::int64_t>(q);
+    slot_of_id[static_cast<std::size_t>(all_ints[q * int_fields] - lowest)] = static_cast<std::int64_t>(q);
   auto& order = scratch.order;
   order.clear();
   for (auto& q : slot_of_id) {
@@ -104,11 +98,84 @@ void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everyw
     out.material[q] = all_ints[from * int_fields + 1];
     if (ps.has_fields) out.field[q] = all_ints[from * int_fields + 2];
   }
+}
+
+}  // namespace
+
+void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everywhere, std::vector<std::size_t>* where,
+                      Gathered which) {
+  const Communicator& comm = sim.comm();
+  auto& ps = const_cast<ParticleStore&>(sim.particles);  // read only: for_each_real_field is not const
+  const std::size_t n = ps.size();
+  const auto sent = carried_fields(ps, which);
+  const std::size_t real_fields = sent.size();
+  const std::size_t int_fields = ps.has_fields ? 3 : 2;
+  auto& reals = scratch.reals;
+  auto& ints = scratch.ints;
+  reals.clear();
+  ints.clear();
+  for (std::size_t p = 0; p < n; ++p) pack_particle(ps, sent, p, reals, ints);
+  if (everywhere) {
+    comm.all_gather(std::span<const double>(reals), scratch.all_reals);
+    comm.all_gather(std::span<const std::int32_t>(ints), scratch.all_ints, &scratch.counts);
+  } else {
+    comm.gather_to_root(std::span<const double>(reals), scratch.all_reals);
+    comm.gather_to_root(std::span<const std::int32_t>(ints), scratch.all_ints);
+  }
+  unpack_by_id(ps, scratch, which, real_fields, int_fields);
   if (where && everywhere) {
     where->resize(n);
     for (std::size_t p = 0; p < n; ++p)
-      (*where)[p] = static_cast<std::size_t>(slot_of_id[static_cast<std::size_t>(ps.id[p])]);
+      (*where)[p] =
+          static_cast<std::size_t>(scratch.slot_of_id[static_cast<std::size_t>(ps.id[p] - scratch.lowest_id)]);
   }
+}
+
+IdRange gather_id_range(const Simulation& sim, GatherScratch& scratch) {
+  const Communicator& comm = sim.comm();
+  auto& ps = const_cast<ParticleStore&>(sim.particles);  // read only, as above
+  const auto sent = carried_fields(ps, Gathered::All);
+  const std::size_t int_fields = ps.has_fields ? 3 : 2;
+  long largest = -1;
+  for (const auto id : ps.id) largest = std::max(largest, static_cast<long>(id));
+  largest = comm.max(largest);
+  // Rank r takes the ids in [r (largest + 1) / R, (r + 1) (largest + 1) / R).
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  std::vector<std::vector<double>> reals(ranks);
+  std::vector<std::vector<std::int32_t>> ints(ranks);
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    const auto to = static_cast<std::size_t>(static_cast<std::int64_t>(ps.id[p]) * static_cast<std::int64_t>(ranks) /
+                                             (largest + 1));
+    pack_particle(ps, sent, p, reals[to], ints[to]);
+  }
+  scratch.all_reals = comm.exchange(reals);
+  scratch.all_ints = comm.exchange(ints);
+  unpack_by_id(ps, scratch, Gathered::All, sent.size(), int_fields);
+  const double mine = static_cast<double>(scratch.store.size());
+  const std::vector<double> counts = comm.all_gather(std::span<const double>(&mine, 1));
+  IdRange range;
+  for (int r = 0; r < comm.size(); ++r) {
+    if (r < comm.rank()) range.first_row += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+    range.total_rows += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+  }
+  return range;
+}
+
+IdRangeParticles::IdRangeParticles(Simulation& sim, GatherScratch& scratch) : sim_(sim), own_(scratch.store) {
+  if (!sim.comm().distributed()) {
+    range_ = {0, sim.particles.size()};
+    return;
+  }
+  range_ = gather_id_range(sim, scratch);
+  swap_contents(sim.particles, own_);
+  sim.index_materials();
+  swapped_ = true;
+}
+
+IdRangeParticles::~IdRangeParticles() {
+  if (!swapped_) return;
+  swap_contents(sim_.particles, own_);
+  sim_.index_materials();
 }
 
 WholeParticles::WholeParticles(Simulation& sim, GatherScratch& scratch, bool everywhere, Gathered which)

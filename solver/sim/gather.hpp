@@ -34,7 +34,8 @@ struct GatherScratch {
   ParticleStore store;  ///< the gathered particles
   std::vector<double> reals, all_reals;
   std::vector<std::int32_t> ints, all_ints;
-  std::vector<std::int64_t> slot_of_id;
+  std::vector<std::int64_t> slot_of_id;  ///< by id - lowest_id: its place in `store`
+  std::int32_t lowest_id = 0;
   std::vector<std::size_t> order;
   std::vector<int> counts;
 };
@@ -44,6 +45,35 @@ struct GatherScratch {
 /// particles its index in the store.
 void gather_particles(const Simulation& sim, GatherScratch& scratch, bool everywhere,
                       std::vector<std::size_t>* where = nullptr, Gathered which = Gathered::All);
+
+/// Where this rank's share of the id order lies in the whole: rows [first_row, first_row +
+/// its count) of total_rows.
+struct IdRange {
+  std::size_t first_row = 0, total_rows = 0;
+};
+
+/// Every particle into `scratch.store` of the rank whose share of the ids holds it (the ids 0 ..
+/// largest split evenly over the ranks), ordered by id there, all fields: each rank then holds
+/// one contiguous piece of the id order, O(N / R) (collective; the parallel snapshot writer).
+IdRange gather_id_range(const Simulation& sim, GatherScratch& scratch);
+
+/// For the lifetime of this object, sim.particles holds this rank's share of the id order
+/// (gather_id_range; on one rank: its own particles, as they are). Sums over particles stay
+/// right: each particle is on one rank.
+class IdRangeParticles {
+ public:
+  IdRangeParticles(Simulation& sim, GatherScratch& scratch);
+  ~IdRangeParticles();
+  IdRangeParticles(const IdRangeParticles&) = delete;
+  IdRangeParticles& operator=(const IdRangeParticles&) = delete;
+  const IdRange& range() const { return range_; }
+
+ private:
+  Simulation& sim_;
+  ParticleStore& own_;
+  IdRange range_;
+  bool swapped_ = false;
+};
 
 /// For the lifetime of this object, sim.particles holds every rank's particles (on every rank,
 /// or on the root only), with the material lists to match; this rank's own come back after.

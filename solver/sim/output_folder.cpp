@@ -58,6 +58,17 @@ io::SnapshotAttributes attributes(const Simulation& sim, const Baseline& base, c
 
 }  // namespace
 
+void OutputFolder::roots_numbers(io::SnapshotAttributes& attr) const {
+  // A failure dump is written mid-step, before the ledger's increments were summed over the
+  // ranks: the attributes every rank writes alike are the root's (its values plus -0.0 from the
+  // others, which adds nothing, not even to the sign of a zero).
+  std::vector<double> values;
+  for (const auto& [key, v] : attr.numbers) values.push_back(sim_.comm().is_root() ? v : -0.0);
+  sim_.comm().sum(std::span<double>(values));
+  std::size_t k = 0;
+  for (auto& [key, v] : attr.numbers) v = values[k++];
+}
+
 OutputFolder::OutputFolder(const fs::path& dir, Simulation& sim)
     : dir_(dir), sim_(sim), writes_(sim.comm().is_root()), effective_scene_(sim.scene().effective_toml()) {
   if (!writes_) {
@@ -109,17 +120,32 @@ void OutputFolder::history_row(const std::vector<ConservedSums>& sums, const Bal
 }
 
 void OutputFolder::snapshot(const std::string& stem, const Baseline& base) {
-  const WholeParticles whole(sim_, gathered_, false);
-  if (!whole.here()) return;  // this rank's particles went to the root
-  SnapshotFields fields;
-  core_fields(sim_.particles, fields);
-  for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
   const std::string file = stem + ".h5";
-  io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base, effective_scene_), fields.reals, fields.ints);
+  SnapshotFields fields;
+  std::size_t n = 0;
+  if (io::kParallelSnapshots && sim_.comm().distributed()) {
+    // Parallel HDF5: each rank writes a contiguous piece of the id order (sim/gather.hpp), so the
+    // file is the one a gather to the root would write, and no rank holds more than its share.
+    const IdRangeParticles piece(sim_, gathered_);
+    core_fields(sim_.particles, fields);
+    for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
+    io::SnapshotAttributes attr = attributes(sim_, base, effective_scene_);
+    roots_numbers(attr);
+    io::write_snapshot(dir_ / "fields" / file, attr, fields.reals, fields.ints, sim_.comm(),
+                       {piece.range().first_row, piece.range().total_rows});
+    n = piece.range().total_rows;
+    if (!writes_) return;
+  } else {
+    const WholeParticles whole(sim_, gathered_, false);
+    if (!whole.here()) return;  // this rank's particles went to the root
+    core_fields(sim_.particles, fields);
+    for (const auto& p : sim_.processes) p->write_fields(sim_, fields);
+    io::write_snapshot(dir_ / "fields" / file, attributes(sim_, base, effective_scene_), fields.reals, fields.ints);
+    n = sim_.particles.size();
+  }
   // A failure dump and an event's restart dump are not part of the series.
   if (stem.rfind("failure", 0) == 0 || stem.rfind("restart", 0) == 0) return;
   // The Polyvertex connectivity (0..N-1), one small file per particle count the run has had.
-  const std::size_t n = sim_.particles.size();
   const std::string vertices = "fields/polyvertex_" + std::to_string(n) + ".h5";
   if (!fs::exists(dir_ / vertices)) io::write_vertex_file(dir_ / vertices, n);
   io::XdmfEntry entry{"fields/" + file, vertices, sim_.time, n, {}};

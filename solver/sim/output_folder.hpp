@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/snapshot.hpp"
 #include "io/xdmf.hpp"
 #include "sim/balance.hpp"
 #include "sim/diagnostics.hpp"
@@ -34,6 +35,8 @@ class OutputFolder {
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
+  /// Every rank's numeric attributes made the root's (a parallel write needs them alike).
+  void roots_numbers(io::SnapshotAttributes& attr) const;
   std::filesystem::path dir_;
   Simulation& sim_;
   bool writes_ = true;      ///< this rank writes the files (the root)

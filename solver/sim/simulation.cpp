@@ -65,8 +65,8 @@ void Simulation::spread_over(const Communicator& comm) {
 void Simulation::settle_ledger() {
   if (!comm_.distributed()) return;
   std::vector<double>& values = ledger.values();
-  if (!comm_.is_root()) std::fill(values.begin(), values.end(), 0.0);
-  comm_.sum(std::span<double>(values));  // the root's values plus zeros: its bits
+  if (!comm_.is_root()) std::fill(values.begin(), values.end(), -0.0);
+  comm_.sum(std::span<double>(values));  // the root's values plus -0.0: its bits, signed zeros too
   ledger_summed_ = values;
 }
 

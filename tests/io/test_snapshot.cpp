@@ -332,7 +332,7 @@ TEST_F(SnapshotIo, NewerFormatVersionIsRefused) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   const hid_t attr = H5Aopen(f, "format_version", H5P_DEFAULT);
-  const long long future = kSnapshotFormatVersion + 1;
+  const long long future = kParallelSnapshotFormatVersion + 1;
   ASSERT_GE(H5Awrite(attr, H5T_NATIVE_LLONG, &future), 0);
   H5Aclose(attr);
   H5Fclose(f);
@@ -569,6 +569,18 @@ TEST_F(SnapshotIo, ASelectionNeedsPositions) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no dataset 'position'"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(SnapshotIo, TheParallelWriterNeedsAParallelBuild) {
+  if (kParallelSnapshots) GTEST_SKIP() << "a build with parallel HDF5: verification/mpi tests the writer";
+  const Sample sample(3);
+  const inchm::Communicator one;
+  EXPECT_THROW(write_snapshot(dir_ / "p.h5", {}, sample.fields(), sample.int_fields(), one, {0, 3}), std::logic_error);
+  EXPECT_FALSE(fs::exists(dir_ / "p.h5"));
 }
 
 }  // namespace

@@ -193,6 +193,37 @@ def test_a_bad_particle_in_one_block_is_bad_input_on_every_rank(tmp_path):
     assert r.stderr.count(message) == 1, r.stderr
 
 
+def test_the_ranks_write_one_snapshot_whose_checksum_guards_it(tmp_path):
+    """With parallel HDF5 every rank writes its rows of one file (format version 3, a checksum
+    combined over the ranks): the file reads back verified, in id order, and a value changed in
+    it afterwards is refused on a restart."""
+    import h5py
+    scene = VERIFICATION / "sod/sod_x.toml"
+    out = tmp_path / "np2"
+    assert cr.run_mpi(scene, out, 2, 1, ["run.max_steps=20"]).returncode == 0
+    dump = cr.last_snapshot_path(out)
+    with h5py.File(dump, "r") as f:
+        version, checksum, ids = int(f.attrs["format_version"]), f.attrs["checksum"], f["id"][...]
+    if isinstance(checksum, bytes):
+        checksum = checksum.decode()
+    assert np.all(np.diff(ids) > 0), "the rows are not in id order"
+    if version == 2:  # scripts/setup installs libhdf5-openmpi-dev: CI requires the parallel writer
+        assert not os.environ.get("INCHM_REQUIRE_MPI"), "the MPI build has no parallel HDF5 (libhdf5-openmpi-dev)"
+        pytest.skip("this MPI build has no parallel HDF5: the root wrote the file")
+    assert version == 3 and checksum.startswith("v3:")
+    again = tmp_path / "again"
+    r = cr.run_serial(scene, again, 1, ["run.max_steps=25"], ["--restart", str(dump)])
+    assert r.returncode == 0, r.stderr[-3000:]
+    changed = tmp_path / "changed.h5"
+    shutil.copy(dump, changed)
+    with h5py.File(changed, "r+") as f:
+        d = f["density"][...]
+        d[len(d) // 3] = np.nextafter(d[len(d) // 3], np.inf)
+        f["density"][...] = d
+    r = cr.run_serial(scene, tmp_path / "refused", 1, ["run.max_steps=25"], ["--restart", str(changed)])
+    assert r.returncode == 2 and "checksum mismatch" in r.stderr, r.stderr[-3000:]
+
+
 def test_a_failure_stops_every_rank_with_a_dump(tmp_path):
     """A numerical failure (here the step budget: the run cannot finish) ends every rank with exit
     3, one message, the failure dump of every particle and summary.json status "failed"."""
