@@ -45,9 +45,12 @@ def run(scene, out: Path, ranks: int, threads: int, steps: int, sets=()):
     if r.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-3000:]}")
     s = json.loads((out / "summary.json").read_text())
-    comm = s.get("decomposition", {}).get("communication_seconds", 0.0)
+    d = s.get("decomposition", {})
+    comm = d.get("communication_seconds", 0.0)
+    # The largest rank's grid window over the whole grid (1 for a serial run: it stores it all).
+    share = max(d["grid_nodes_per_rank"]) / d["grid_nodes_whole"] if "grid_nodes_per_rank" in d else 1.0
     return {"wall": s["wall_seconds"], "steps": s["steps"], "particles": s["particles"], "comm": comm,
-            "memory": s["peak_memory_bytes"]}
+            "memory": s["peak_memory_bytes"], "grid_share": share}
 
 
 def main(argv=None) -> int:
@@ -78,11 +81,11 @@ def main(argv=None) -> int:
             work = r["particles"] / ref["particles"]
             speedup = ref["per_step"] * work / r["per_step"]
             rows.append((scene.stem, name, r["particles"], r["per_step"] * 1e3, speedup, r["comm"] / max(r["steps"], 1) * 1e3,
-                         r["memory"] / 1e6))
-    print("| scene | configuration | particles | ms / step | speed-up per particle vs 1 thread | communication ms / step | peak memory MB (largest rank) |")
-    print("|---|---|---:|---:|---:|---:|---:|")
+                         r["memory"] / 1e6, r["grid_share"]))
+    print("| scene | configuration | particles | ms / step | speed-up per particle vs 1 thread | communication ms / step | peak memory MB (largest rank) | grid stored by the largest rank |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
     for row in rows:
-        print(f"| {row[0]} | {row[1]} | {row[2]} | {row[3]:.1f} | {row[4]:.2f} | {row[5]:.1f} | {row[6]:.0f} |")
+        print(f"| {row[0]} | {row[1]} | {row[2]} | {row[3]:.1f} | {row[4]:.2f} | {row[5]:.1f} | {row[6]:.0f} | {row[7]:.2f} |")
     (out / "bench_mpi.json").parent.mkdir(parents=True, exist_ok=True)
     (out / "bench_mpi.json").write_text(json.dumps(rows, indent=1))
     return 0

@@ -33,12 +33,13 @@ class Monitor {
   virtual bool after_step(const Simulation& sim, std::string& why) = 0;
   /// Whether the coming after_step reads every particle. In an MPI run the driver then gathers
   /// them to every rank (an O(N) exchange, sim/gather.hpp); false: it reads its rank's own and
-  /// combines them over Simulation::particle_comm() itself. start and finish always see every
-  /// particle.
+  /// combines them over Simulation::particle_comm() itself.
   virtual bool needs_every_particle(const Simulation& sim) const {
     (void)sim;
     return true;
   }
+  /// The same for start and finish (default: they see every particle).
+  virtual bool ends_need_every_particle() const { return true; }
   /// The run has ended (whatever the reason): take the final measurements.
   virtual void finish(const Simulation& sim) = 0;
   /// Its numbers, under metrics.<name> in summary.json.

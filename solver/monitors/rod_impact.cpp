@@ -91,6 +91,8 @@ class RodImpact final : public Monitor {
   const std::string& name() const override { return name_; }
   /// Sums and extremes of the rod's particles, combined over the ranks here.
   bool needs_every_particle(const Simulation&) const override { return false; }
+  // measure, profile and peak_plastic combine their rank's particles over particle_comm.
+  bool ends_need_every_particle() const override { return false; }
 
   void start(const Simulation& sim) override {
     const RodState s = measure(sim);

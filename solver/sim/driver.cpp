@@ -549,8 +549,12 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   // Monitors measure from the state this run starts from (a restart starts them afresh).
   auto events = scene_events(sim);  // [[events]] checked against the simulation before anything is written
   auto monitors = make_monitors(scene, sim);
+  // A monitor whose start or finish reads every particle has them gathered to every rank.
+  const bool ends_gather =
+      std::any_of(monitors.begin(), monitors.end(), [](const auto& m) { return m->ends_need_every_particle(); });
   {
-    const WholeParticles whole(sim, gathered, true, Gathered::Pieces);
+    std::optional<WholeParticles> whole;
+    if (ends_gather) whole.emplace(sim, gathered, true, Gathered::Pieces);
     for (auto& m : monitors) m->start(sim);
   }
 
@@ -619,7 +623,8 @@ int run_scene(const scene::Scene& scene, const RunOptions& options) {
   report.events = loop.event_log();
   report.steps_taken = sim.step - first_step;
   {
-    const WholeParticles whole(sim, gathered, true, Gathered::Pieces);
+    std::optional<WholeParticles> whole;
+    if (ends_gather) whole.emplace(sim, gathered, true, Gathered::Pieces);
     for (auto& m : monitors) m->finish(sim);
   }
   if (sim.comm().is_root())

@@ -57,12 +57,10 @@ void pack_particle(const ParticleStore& ps, const std::vector<std::vector<double
   if (ps.has_fields) ints.push_back(ps.field[p]);
 }
 
-/// scratch.store from the packed particles in scratch.all_reals / all_ints, ordered by id;
-/// scratch.slot_of_id[id - scratch.lowest_id] is then each id's place in it.
-void unpack_by_id(const ParticleStore& ps, GatherScratch& scratch, Gathered which, std::size_t real_fields,
-                  std::size_t int_fields) {
-  ParticleStore& out = scratch.store;
-  const auto& all_reals = scratch.all_reals;
+/// The received particles' ids (scratch.all_ints, `int_fields` a particle) ordered: scratch.order
+/// lists their places in id order, scratch.slot_of_id[id - scratch.lowest_id] is each id's
+/// place in that order. Returns their count.
+std::size_t order_by_id(GatherScratch& scratch, std::size_t int_fields) {
   const auto& all_ints = scratch.all_ints;
   const std::size_t total = all_ints.size() / int_fields;
   // Ids are unique and dense (seeding numbers them 0.., splitting continues after the largest):
@@ -85,18 +83,37 @@ void unpack_by_id(const ParticleStore& ps, GatherScratch& scratch, Gathered whic
     q = static_cast<std::int64_t>(order.size() - 1);  // from here on: the id's place in the store
   }
   if (order.size() != total) throw std::logic_error("gather_particles: particle ids are not unique");
+  return total;
+}
+
+/// scratch.store sized for `total` particles ordered by id, with their ids, materials and fields.
+void store_ints(const ParticleStore& ps, GatherScratch& scratch, Gathered which, std::size_t total,
+                std::size_t int_fields) {
+  ParticleStore& out = scratch.store;
   const bool resized = out.size() != total;
   shape_like(ps, out, total);
   // The fields not carried are NaN (set when the store is sized; nothing writes them after).
   if (which != Gathered::All && resized)
     out.for_each_real_field([&](std::vector<double>& f) { std::fill(f.begin(), f.end(), std::nan("")); });
-  const auto received = carried_fields(out, which);
+  const auto& all_ints = scratch.all_ints;
   for (std::size_t q = 0; q < total; ++q) {
-    const std::size_t from = order[q];
-    for (std::size_t k = 0; k < real_fields; ++k) (*received[k])[q] = all_reals[from * real_fields + k];
+    const std::size_t from = scratch.order[q];
     out.id[q] = all_ints[from * int_fields];
     out.material[q] = all_ints[from * int_fields + 1];
     if (ps.has_fields) out.field[q] = all_ints[from * int_fields + 2];
+  }
+}
+
+/// scratch.store from the packed particles in scratch.all_reals / all_ints, ordered by id.
+void unpack_by_id(const ParticleStore& ps, GatherScratch& scratch, Gathered which, std::size_t real_fields,
+                  std::size_t int_fields) {
+  const std::size_t total = order_by_id(scratch, int_fields);
+  store_ints(ps, scratch, which, total, int_fields);
+  const auto received = carried_fields(scratch.store, which);
+  const auto& all_reals = scratch.all_reals;
+  for (std::size_t q = 0; q < total; ++q) {
+    const std::size_t from = scratch.order[q];
+    for (std::size_t k = 0; k < real_fields; ++k) (*received[k])[q] = all_reals[from * real_fields + k];
   }
 }
 
@@ -141,17 +158,34 @@ IdRange gather_id_range(const Simulation& sim, GatherScratch& scratch) {
   largest = comm.max(largest);
   // Rank r takes the ids in [r (largest + 1) / R, (r + 1) (largest + 1) / R).
   const auto ranks = static_cast<std::size_t>(comm.size());
-  std::vector<std::vector<double>> reals(ranks);
-  std::vector<std::vector<std::int32_t>> ints(ranks);
+  std::vector<std::uint32_t> to(ps.size());
+  std::vector<std::size_t> count(ranks, 0);
   for (std::size_t p = 0; p < ps.size(); ++p) {
-    const auto to = static_cast<std::size_t>(static_cast<std::int64_t>(ps.id[p]) * static_cast<std::int64_t>(ranks) /
-                                             (largest + 1));
-    pack_particle(ps, sent, p, reals[to], ints[to]);
+    to[p] = static_cast<std::uint32_t>(static_cast<std::int64_t>(ps.id[p]) * static_cast<std::int64_t>(ranks) /
+                                       (largest + 1));
+    ++count[to[p]];
   }
-  scratch.all_reals = comm.exchange(reals);
-  scratch.all_ints = comm.exchange(ints);
-  unpack_by_id(ps, scratch, Gathered::All, sent.size(), int_fields);
-  const double mine = static_cast<double>(scratch.store.size());
+  {
+    std::vector<std::vector<std::int32_t>> ints(ranks);
+    for (std::size_t r = 0; r < ranks; ++r) ints[r].reserve(count[r] * int_fields);
+    std::vector<double> unused;
+    for (std::size_t p = 0; p < ps.size(); ++p) pack_particle(ps, {}, p, unused, ints[to[p]]);
+    scratch.all_ints = comm.exchange(ints);
+  }
+  const std::size_t total = order_by_id(scratch, int_fields);
+  store_ints(ps, scratch, Gathered::All, total, int_fields);
+  // One field at a time (snapshots are rare; the memory is not): the peak is this rank's
+  // particles, its piece of the id order, and one field in flight.
+  const auto received = carried_fields(scratch.store, Gathered::All);
+  for (std::size_t k = 0; k < sent.size(); ++k) {
+    std::vector<std::vector<double>> values(ranks);
+    for (std::size_t r = 0; r < ranks; ++r) values[r].reserve(count[r]);
+    for (std::size_t p = 0; p < ps.size(); ++p) values[to[p]].push_back((*sent[k])[p]);
+    const std::vector<double> got = comm.exchange(values);
+    for (std::size_t q = 0; q < total; ++q) (*received[k])[q] = got[scratch.order[q]];
+  }
+  std::vector<std::int32_t>().swap(scratch.all_ints);
+  const double mine = static_cast<double>(total);
   const std::vector<double> counts = comm.all_gather(std::span<const double>(&mine, 1));
   IdRange range;
   for (int r = 0; r < comm.size(); ++r) {
@@ -176,6 +210,7 @@ IdRangeParticles::~IdRangeParticles() {
   if (!swapped_) return;
   swap_contents(sim_.particles, own_);
   sim_.index_materials();
+  own_ = ParticleStore();  // the piece is written: its memory goes back until the next snapshot
 }
 
 WholeParticles::WholeParticles(Simulation& sim, GatherScratch& scratch, bool everywhere, Gathered which)
