@@ -224,6 +224,24 @@ def test_the_ranks_write_one_snapshot_whose_checksum_guards_it(tmp_path):
     assert r.returncode == 2 and "checksum mismatch" in r.stderr, r.stderr[-3000:]
 
 
+@pytest.mark.parametrize("scene,steps", [(VERIFICATION / "conservation/closed_box.toml", 60),
+                                         (VERIFICATION / "noh/noh_cylindrical.toml", 40)],
+                         ids=["closed_box", "noh_cylindrical"])
+def test_the_volume_audit_finds_the_serial_median_on_three_ranks(scene, steps, tmp_path):
+    """Each rank sums its cells and the ring around them (no whole-grid sums): the median fill of
+    the last audit on 3 ranks equals the serial one to round-off (the cell sums' order)."""
+    serial, mpi = tmp_path / "serial", tmp_path / "np3"
+    assert cr.run_serial(scene, serial, 1, [f"run.max_steps={steps}"]).returncode == 0
+    r = cr.run_mpi(scene, mpi, 3, 1, [f"run.max_steps={steps}"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    a, b = cr.summary(serial)["ledger"], cr.summary(mpi)["ledger"]
+    assert a["volume_fill_start"] > 0 and a["volume_fill"] != a["volume_fill_start"], "the audit did not run"
+    for key in ("volume_fill", "volume_fill_start"):
+        difference = abs(b[key] - a[key]) / a[key]
+        CASE.metric(f"{scene.stem}_np3_{key}_difference", difference, "1", f"{key}: 3 ranks against serial")
+        assert CASE.gate(f"{scene.stem}_np3_{key}_agrees", difference, "<=", 1e-12, f"{scene.stem}: {key} on 3 ranks")
+
+
 def test_a_failure_stops_every_rank_with_a_dump(tmp_path):
     """A numerical failure (here the step budget: the run cannot finish) ends every rank with exit
     3, one message, the failure dump of every particle and summary.json status "failed"."""
