@@ -111,6 +111,23 @@ def test_four_oversubscribed_ranks_agree_with_serial(label, scene, steps, tmp_pa
     assert summary["decomposition"]["ranks"] == 4
 
 
+@pytest.mark.parametrize("label,scene,steps", [SCENES[0], SCENES[3]], ids=[SCENES[0][0], SCENES[3][0]])
+def test_two_ranks_of_two_threads_agree_with_serial_on_two_threads(label, scene, steps, tmp_path):
+    """OpenMP inside each rank: 2 ranks x 2 threads against the serial run on 2 threads (the grid
+    window changes the node loops' thread partition, not their sums' bits beyond round-off)."""
+    sets = [f"run.max_steps={steps}"]
+    s_out, m_out = tmp_path / "serial_t2", tmp_path / "np2_t2"
+    rs = cr.run_serial(scene, s_out, 2, sets)
+    assert rs.returncode == 0, rs.stderr[-3000:]
+    rm = cr.run_mpi(scene, m_out, 2, 2, sets)
+    assert rm.returncode == 0, rm.stderr[-3000:]
+    d = cr.field_differences(cr.last_snapshot_path(s_out), cr.last_snapshot_path(m_out))
+    assert d["same_ids"]
+    worst = max(d["fields"].values())
+    CASE.metric(f"{label}_np2_t2_difference", worst, "1", f"{label}: 2 ranks x 2 threads against serial 2 threads")
+    assert CASE.gate(f"{label}_np2_t2_agrees", worst, "<=", AGREEMENT_GATE, f"{label}: 2 ranks x 2 threads")
+
+
 def _datasets_equal(a: Path, b: Path) -> bool:
     A, B = read_snapshot(a), read_snapshot(b)
     skip = ("time", "attrs", "path")  # the reader's additions
