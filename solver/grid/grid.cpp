@@ -6,16 +6,15 @@
 namespace inchm {
 
 Grid::Grid(double x_min, double y_min, double h, int cells_x, int cells_y, int fields)
-    : x_min_(x_min), y_min_(y_min), h_(h), cells_x_(cells_x), cells_y_(cells_y), fields_(fields) {
-  // The scene allows at most 64 bodies and fields ([contact], max_fields); stages keep their
-  // per-field scratch in arrays of this size.
-  if (fields_ < 1 || fields_ > kMaxFields) throw std::logic_error("Grid: fields must be 1 to 64");
+    : x_min_(x_min), y_min_(y_min), h_(h), cells_x_(cells_x), cells_y_(cells_y) {
   window_ = {0, whole_columns() - 1, 0, whole_rows() - 1};
   active_.reserve(kMaxFields);  // at most one range per field: set_active never allocates
-  allocate();
+  set_fields(fields);
 }
 
 void Grid::set_fields(int fields) {
+  // The scene allows at most 64 bodies and fields ([contact], max_fields); stages keep their
+  // per-field scratch in arrays of this size.
   if (fields < 1 || fields > kMaxFields) throw std::logic_error("Grid: fields must be 1 to 64");
   fields_ = fields;
   allocate();

@@ -95,29 +95,35 @@ Decomposition blocks_from_counts(const Grid& g, int ranks, const std::vector<dou
 
 }  // namespace
 
-Decomposition balanced_blocks(const Simulation& sim, int ranks) {
-  const Grid& g = sim.grid;
-  std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
-      rows(static_cast<std::size_t>(g.cells_y()), 0.0);
-  const auto& ps = sim.particles;
-  for (std::size_t p = 0; p < ps.size(); ++p) {
-    columns[static_cast<std::size_t>(cell_of(ps.x[p], g.x_min(), g.h(), g.cells_x()))] += 1.0;
-    rows[static_cast<std::size_t>(cell_of(ps.y[p], g.y_min(), g.h(), g.cells_y()))] += 1.0;
-  }
-  sim.comm().sum(std::span<double>(columns));
-  sim.comm().sum(std::span<double>(rows));
-  return blocks_from_counts(g, ranks, columns, rows);
-}
-
-Decomposition blocks_for_positions(const Simulation& sim, int ranks, const PositionWalk& each_position) {
-  const Grid& g = sim.grid;
-  std::vector<double> columns(static_cast<std::size_t>(g.cells_x()), 0.0),
-      rows(static_cast<std::size_t>(g.cells_y()), 0.0);
+/// Particles per cell column and per cell row, of the positions `each_position` visits.
+void count_cells(const Grid& g, const PositionWalk& each_position, std::vector<double>& columns,
+                 std::vector<double>& rows) {
+  columns.assign(static_cast<std::size_t>(g.cells_x()), 0.0);
+  rows.assign(static_cast<std::size_t>(g.cells_y()), 0.0);
   each_position([&](double x, double y) {
     columns[static_cast<std::size_t>(cell_of(x, g.x_min(), g.h(), g.cells_x()))] += 1.0;
     rows[static_cast<std::size_t>(cell_of(y, g.y_min(), g.h(), g.cells_y()))] += 1.0;
   });
-  return blocks_from_counts(g, ranks, columns, rows);
+}
+
+Decomposition balanced_blocks(const Simulation& sim, int ranks) {
+  const auto& ps = sim.particles;
+  std::vector<double> columns, rows;
+  count_cells(
+      sim.grid,
+      [&](const std::function<void(double, double)>& visit) {
+        for (std::size_t p = 0; p < ps.size(); ++p) visit(ps.x[p], ps.y[p]);
+      },
+      columns, rows);
+  sim.comm().sum(std::span<double>(columns));
+  sim.comm().sum(std::span<double>(rows));
+  return blocks_from_counts(sim.grid, ranks, columns, rows);
+}
+
+Decomposition blocks_for_positions(const Simulation& sim, int ranks, const PositionWalk& each_position) {
+  std::vector<double> columns, rows;
+  count_cells(sim.grid, each_position, columns, rows);
+  return blocks_from_counts(sim.grid, ranks, columns, rows);
 }
 
 void keep_own_particles(Simulation& sim, const Decomposition& blocks, int rank) {

@@ -48,13 +48,18 @@ void swap_contents(ParticleStore& a, ParticleStore& b) {
 
 namespace {
 
-/// Particle p packed: its carried real fields, then id, material (and velocity field).
-void pack_particle(const ParticleStore& ps, const std::vector<std::vector<double>*>& sent, std::size_t p,
-                   std::vector<double>& reals, std::vector<std::int32_t>& ints) {
-  for (const auto* f : sent) reals.push_back((*f)[p]);
+/// Particle p's integers packed: id, material (and velocity field).
+void pack_ints(const ParticleStore& ps, std::size_t p, std::vector<std::int32_t>& ints) {
   ints.push_back(ps.id[p]);
   ints.push_back(ps.material[p]);
   if (ps.has_fields) ints.push_back(ps.field[p]);
+}
+
+/// Particle p packed: its carried real fields, then its integers.
+void pack_particle(const ParticleStore& ps, const std::vector<std::vector<double>*>& sent, std::size_t p,
+                   std::vector<double>& reals, std::vector<std::int32_t>& ints) {
+  for (const auto* f : sent) reals.push_back((*f)[p]);
+  pack_ints(ps, p, ints);
 }
 
 /// The received particles' ids (scratch.all_ints, `int_fields` a particle) ordered: scratch.order
@@ -168,8 +173,7 @@ IdRange gather_id_range(const Simulation& sim, GatherScratch& scratch) {
   {
     std::vector<std::vector<std::int32_t>> ints(ranks);
     for (std::size_t r = 0; r < ranks; ++r) ints[r].reserve(count[r] * int_fields);
-    std::vector<double> unused;
-    for (std::size_t p = 0; p < ps.size(); ++p) pack_particle(ps, {}, p, unused, ints[to[p]]);
+    for (std::size_t p = 0; p < ps.size(); ++p) pack_ints(ps, p, ints[to[p]]);
     scratch.all_ints = comm.exchange(ints);
   }
   const std::size_t total = order_by_id(scratch, int_fields);
