@@ -11,40 +11,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "fracture/fragment_pairs.hpp"
 #include "particles/particle_store.hpp"
 
 namespace inchm {
 namespace {
 
-constexpr std::int32_t kNone = -1;
-
-/// Union-find over particle indices; the root of a set is always its smallest index, so the
-/// sets and their roots depend on the links only, not on the order they were found in.
-class DisjointSets {
- public:
-  /// Over the storage `parent` (resized to n; a workspace's, reused between searches).
-  DisjointSets(std::vector<std::int32_t>& parent, std::size_t n) : parent_(parent) {
-    parent_.resize(n);
-    for (std::size_t p = 0; p < n; ++p) parent_[p] = static_cast<std::int32_t>(p);
-  }
-  std::int32_t find(std::int32_t p) {
-    while (parent_[p] != p) {
-      parent_[p] = parent_[parent_[p]];  // path halving
-      p = parent_[p];
-    }
-    return p;
-  }
-  void unite(std::int32_t a, std::int32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) parent_[b] = a;
-    else parent_[a] = b;
-  }
-
- private:
-  std::vector<std::int32_t>& parent_;
-};
+using fragment_detail::DisjointSets;
+using fragment_detail::kNone;
 
 /// Uniform bins over the scaled domains; each particle is entered in every bin its scaled
 /// domain covers (counting sort, particles in index order within a bin).
@@ -128,6 +102,10 @@ class Bins {
   std::vector<std::int32_t>& members_;
 };
 
+}  // namespace
+
+namespace fragment_detail {
+
 void check_input(const FragmentInput& in, const FragmentOptions& o) {
   const std::size_t n = in.x.size();
   auto same = [n](std::size_t m, bool optional) { return m == n || (optional && m == 0); };
@@ -141,49 +119,21 @@ void check_input(const FragmentInput& in, const FragmentOptions& o) {
     throw std::invalid_argument("find_fragments: face_share must be in [0, 1), got " + std::to_string(o.face_share));
 }
 
-}  // namespace
-
-Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options) {
-  FragmentWorkspace work;
-  Fragments out;
-  find_fragments(in, options, work, out);
-  return out;
-}
-
-void find_fragments(const FragmentInput& in, const FragmentOptions& options, FragmentWorkspace& work, Fragments& out) {
-  check_input(in, options);
+void find_pairs(const FragmentInput& in, const FragmentOptions& options, FragmentWorkspace& work) {
   const std::size_t n = in.x.size();
   const double f = options.linking_factor, share = options.face_share;
   auto group = [&](std::size_t p) { return in.group.empty() ? 0 : in.group[p]; };
   auto failed = [&](std::size_t p) { return !in.failed.empty() && in.failed[p] != 0; };
-  std::vector<std::uint8_t>& active = work.active;
-  active.resize(n);
-  for (std::size_t p = 0; p < n; ++p) active[p] = group(p) >= 0;
-
   // Pairs within reach, each once: in the bin holding the lower-left corner of the overlap of
   // their scaled domains (a corner inside both domains, so both are entered in that bin).
-  const Bins bins(in, active, f, work);
-  DisjointSets intact(work.intact_parent, n), dust(work.dust_parent, n);
-  std::vector<std::int32_t>& nearest = work.nearest;  // failed particle -> nearest intact one in reach
-  nearest.assign(n, kNone);
-  std::vector<double>& nearest_d2 = work.nearest_d2;
-  nearest_d2.assign(n, std::numeric_limits<double>::max());
-  auto& failed_pairs = work.failed_pairs;
-  failed_pairs.clear();
-  auto attach = [&](std::int32_t p, std::int32_t q) {  // p failed, q intact
-    const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
-    if (d2 < nearest_d2[p] || (d2 == nearest_d2[p] && q < nearest[p])) {
-      nearest_d2[p] = d2;
-      nearest[p] = q;
-    }
-  };
+  const Bins bins(in, work.active, f, work);
   // The pairs are found in parallel over the bins, each thread keeping what it found; applied
   // afterwards in thread order. Round-robin blocks of 64 bins (static): balanced, and a
   // thread's share, so the capacity its lists keep between searches, does not depend on the
   // machine's load (a dynamic schedule let one thread's lists outgrow their room under load;
   // 1-2 % slower on two threads than dynamic, EFP 4.2 at 0.1 cm). The result does not depend on that order: a union's
-  // root is the set's smallest index, and attach() and the failed-link passes keep the nearest with ties to the smaller
-  // index.
+  // root is the set's smallest index, and the attachments and the failed-link passes keep the nearest with ties to the
+  // smaller index.
   using Found = FragmentWorkspace::Found;
   std::vector<Found>& found = work.found;
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
@@ -196,7 +146,8 @@ void find_fragments(const FragmentInput& in, const FragmentOptions& options, Fra
     mine.links.clear(), mine.attach.clear(), mine.failed.clear();
     mine.links.reserve(room), mine.attach.reserve(room), mine.failed.reserve(room);
   }
-  failed_pairs.reserve(room);
+  work.failed_pairs.clear();
+  work.failed_pairs.reserve(room);
   const auto bin_count = static_cast<long>(bins.count());
 #pragma omp parallel
   {
@@ -236,33 +187,74 @@ void find_fragments(const FragmentInput& in, const FragmentOptions& options, Fra
       }
     }
   }
-  for (const Found& mine : found) {
+}
+
+void apply_pairs(const FragmentInput& in, FragmentWorkspace& work, DisjointSets& intact) {
+  const std::size_t n = in.x.size();
+  std::vector<std::int32_t>& nearest = work.nearest;
+  nearest.assign(n, kNone);
+  std::vector<double>& nearest_d2 = work.nearest_d2;
+  nearest_d2.assign(n, std::numeric_limits<double>::max());
+  auto attach = [&](std::int32_t p, std::int32_t q) {  // p failed, q intact
+    const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
+    if (d2 < nearest_d2[p] || (d2 == nearest_d2[p] && q < nearest[p])) {
+      nearest_d2[p] = d2;
+      nearest[p] = q;
+    }
+  };
+  for (const FragmentWorkspace::Found& mine : work.found) {
     for (const auto& [p, q] : mine.links) intact.unite(p, q);
     for (const auto& [p, q] : mine.attach) attach(p, q);
-    failed_pairs.insert(failed_pairs.end(), mine.failed.begin(), mine.failed.end());
+    work.failed_pairs.insert(work.failed_pairs.end(), mine.failed.begin(), mine.failed.end());
   }
-  // Failed particles out of direct reach join through failed neighbours, one layer per pass
-  // (options.failed_links passes; Jacobi: each pass reads the previous one's attachments).
-  for (int pass = 0; pass < options.failed_links; ++pass) {
-    std::vector<std::int32_t>& via = work.via;  // the attached failed neighbour it joins through
-    via.assign(n, kNone);
-    std::vector<double>& via_d2 = work.via_d2;
-    via_d2.assign(n, std::numeric_limits<double>::max());
-    auto offer = [&](std::int32_t p, std::int32_t q) {  // p unattached, q attached
-      const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
-      if (d2 < via_d2[p] || (d2 == via_d2[p] && q < via[p])) via_d2[p] = d2, via[p] = q;
-    };
-    for (const auto& [p, q] : failed_pairs) {
-      if (nearest[p] == kNone && nearest[q] != kNone) offer(p, q);
-      if (nearest[q] == kNone && nearest[p] != kNone) offer(q, p);
-    }
-    bool joined = false;
-    for (std::size_t p = 0; p < n; ++p)
-      if (via[p] != kNone) nearest[p] = nearest[via[p]], joined = true;
-    if (!joined) break;
+}
+
+bool failed_link_pass(const FragmentInput& in, FragmentWorkspace& work, std::vector<std::int32_t>& attached_to) {
+  const std::size_t n = in.x.size();
+  std::vector<std::int32_t>& via = work.via;  // the attached failed neighbour it joins through
+  via.assign(n, kNone);
+  std::vector<double>& via_d2 = work.via_d2;
+  via_d2.assign(n, std::numeric_limits<double>::max());
+  auto offer = [&](std::int32_t p, std::int32_t q) {  // p unattached, q attached
+    const double dx = in.x[p] - in.x[q], dy = in.y[p] - in.y[q], d2 = dx * dx + dy * dy;
+    if (d2 < via_d2[p] || (d2 == via_d2[p] && q < via[p])) via_d2[p] = d2, via[p] = q;
+  };
+  for (const auto& [p, q] : work.failed_pairs) {
+    if (attached_to[p] == kNone && attached_to[q] != kNone) offer(p, q);
+    if (attached_to[q] == kNone && attached_to[p] != kNone) offer(q, p);
   }
+  bool joined = false;
+  for (std::size_t p = 0; p < n; ++p)
+    if (via[p] != kNone) attached_to[p] = attached_to[via[p]], joined = true;
+  return joined;
+}
+
+}  // namespace fragment_detail
+
+Fragments find_fragments(const FragmentInput& in, const FragmentOptions& options) {
+  FragmentWorkspace work;
+  Fragments out;
+  find_fragments(in, options, work, out);
+  return out;
+}
+
+void find_fragments(const FragmentInput& in, const FragmentOptions& options, FragmentWorkspace& work, Fragments& out) {
+  fragment_detail::check_input(in, options);
+  const std::size_t n = in.x.size();
+  auto group = [&](std::size_t p) { return in.group.empty() ? 0 : in.group[p]; };
+  auto failed = [&](std::size_t p) { return !in.failed.empty() && in.failed[p] != 0; };
+  std::vector<std::uint8_t>& active = work.active;
+  active.resize(n);
+  for (std::size_t p = 0; p < n; ++p) active[p] = group(p) >= 0;
+  fragment_detail::find_pairs(in, options, work);
+  DisjointSets intact(work.intact_parent, n), dust(work.dust_parent, n);
+  fragment_detail::apply_pairs(in, work, intact);
+  std::vector<std::int32_t>& nearest = work.nearest;  // failed particle -> nearest intact one in reach
+  // Failed particles out of direct reach join through failed neighbours, one layer per pass.
+  for (int pass = 0; pass < options.failed_links; ++pass)
+    if (!fragment_detail::failed_link_pass(in, work, nearest)) break;
   // Failed particles without an intact one in reach cluster among themselves (dust).
-  for (const auto& [p, q] : failed_pairs)
+  for (const auto& [p, q] : work.failed_pairs)
     if (nearest[p] == kNone && nearest[q] == kNone) dust.unite(p, q);
 
   // Dense labels in order of each fragment's smallest particle index. Roots are particle

@@ -70,6 +70,39 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNull = std::numeric_limits<double>::quiet_NaN();  ///< written as null in summary.json
 
+/// A set of particle ids on every rank, from each rank's members: gathered as runs of
+/// consecutive ids (a piece of a seeded body is mostly runs: few of them), looked up in a bit
+/// table over the ids (N / 8 bytes, not the members' fields).
+class IdSet {
+ public:
+  /// The set of every rank's `ids` (collective over `comm`).
+  void assign(const Communicator& comm, std::vector<std::int32_t> ids) {
+    std::sort(ids.begin(), ids.end());
+    std::vector<std::int32_t> runs;  // (first, last) pairs
+    for (std::size_t a = 0; a < ids.size();) {
+      std::size_t b = a + 1;
+      while (b < ids.size() && ids[b] == ids[b - 1] + 1) ++b;
+      runs.insert(runs.end(), {ids[a], ids[b - 1]});
+      a = b;
+    }
+    const std::vector<std::int32_t> all =
+        comm.distributed() ? comm.all_gather(std::span<const std::int32_t>(runs)) : runs;
+    std::int32_t largest = -1;
+    for (std::size_t k = 1; k < all.size(); k += 2) largest = std::max(largest, all[k]);
+    bits_.assign(static_cast<std::size_t>(largest + 1) / 64 + 1, 0);
+    for (std::size_t k = 0; k + 1 < all.size(); k += 2)
+      for (auto id = static_cast<std::size_t>(all[k]); id <= static_cast<std::size_t>(all[k + 1]); ++id)
+        bits_[id / 64] |= std::uint64_t{1} << (id % 64);
+  }
+  bool contains(std::int32_t id) const {
+    const auto i = static_cast<std::size_t>(id);
+    return i / 64 < bits_.size() && ((bits_[i / 64] >> (i % 64)) & 1u) != 0;
+  }
+
+ private:
+  std::vector<std::uint64_t> bits_;
+};
+
 /// The results of one fragment search with what the monitor derives from it.
 struct Sample {
   double time = 0;
@@ -115,8 +148,8 @@ class Efp final : public Monitor {
       lo = std::min(lo, ps.x[p] - ps.half_x[p]);
       hi = std::max(hi, ps.x[p] + ps.half_x[p]);
     }
-    if (!front_given_) front_ = lo;
-    if (!rear_given_) rear_ = hi;
+    if (!front_given_) front_ = sim.particle_comm().min(lo);
+    if (!rear_given_) rear_ = sim.particle_comm().max(hi);
     if (!mirrored_) axis_ = penetrator_state(sim).y;
     times_.start(sim.time);
     const PenetratorState pen = penetrator_state(sim);
@@ -132,8 +165,10 @@ class Efp final : public Monitor {
     return false;
   }
 
-  /// The fragment search of a sample reads every particle; the per-step row sums its rank's.
-  bool needs_every_particle(const Simulation& sim) const override { return times_.would_be_due(sim.time); }
+  /// Every measurement combines the ranks' particles itself (the fragment search runs across
+  /// them, find_material_fragments): no gather.
+  bool needs_every_particle(const Simulation&) const override { return false; }
+  bool ends_need_every_particle() const override { return false; }
 
   void finish(const Simulation& sim) override {
     if (samples_.empty() || samples_.back().time != sim.time) sample(sim);
@@ -251,8 +286,7 @@ class Efp final : public Monitor {
     depth_ = std::max(depth_, pen.tip - front_);
     double fastest = 0;
     for (auto p : sim.materials[static_cast<std::size_t>(target_)].particles) {
-      const auto id = static_cast<std::size_t>(ps.id[p]);
-      if (id < main_by_id_.size() && main_by_id_[id]) fastest = std::max(fastest, std::hypot(ps.u[p], ps.w[p]));
+      if (main_body_.contains(ps.id[p])) fastest = std::max(fastest, std::hypot(ps.u[p], ps.w[p]));
     }
     fastest = sim.particle_comm().max(fastest);
     const bool condition = pen.speed < arrest_speed_ && fastest < arrest_speed_;
@@ -284,12 +318,12 @@ class Efp final : public Monitor {
       return fr[static_cast<std::size_t>(a)].u > fr[static_cast<std::size_t>(b)].u;
     });
     if (!s.rear.empty() && perforation_time_ < 0) perforation_time_ = s.time;
-    // The main body's particles, by id, for the per-step arrest check.
-    std::int32_t max_id = -1;
-    for (std::size_t p = 0; p < ps.size(); ++p) max_id = std::max(max_id, ps.id[p]);
-    main_by_id_.assign(static_cast<std::size_t>(max_id + 1), 0);
+    // The main body's particles, by id, for the per-step arrest check (a particle may change
+    // ranks before the next search).
+    std::vector<std::int32_t> main_ids;
     for (std::size_t p = 0; p < ps.size(); ++p)
-      if (s.main >= 0 && s.fragments.label[p] == s.main) main_by_id_[static_cast<std::size_t>(ps.id[p])] = 1;
+      if (s.main >= 0 && s.fragments.label[p] == s.main) main_ids.push_back(ps.id[p]);
+    main_body_.assign(sim.particle_comm(), std::move(main_ids));
     measure_hole(sim, failed, s);
     if (!samples_.empty()) {  // only the last search's labels and profile are read again
       std::vector<std::int32_t>().swap(samples_.back().fragments.label);
@@ -315,6 +349,8 @@ class Efp final : public Monitor {
       auto& side = (mirrored_ || ps.y[p] >= axis_) ? above : below;
       side[k] = std::min(side[k], r);
     }
+    sim.particle_comm().min(std::span<double>(above));  // each rank's particles, then over the ranks
+    sim.particle_comm().min(std::span<double>(below));
     double hole = kInf;
     for (std::size_t k = 0; k < slices; ++k) {
       const double width = mirrored_ ? 2 * above[k] : above[k] + below[k];
@@ -341,7 +377,7 @@ class Efp final : public Monitor {
   OutputTimes times_;
   std::vector<std::string> material_names_;
   double depth_ = 0, candidate_since_ = -1, perforation_time_ = -1;
-  std::vector<std::uint8_t> main_by_id_;
+  IdSet main_body_;
   std::vector<Sample> samples_;
   std::vector<std::array<double, 5>> rows_;  ///< time, penetrator u [km/s], tip [cm], target max speed [km/s], arrest
 };

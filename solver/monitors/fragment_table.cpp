@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/communicator.hpp"
+#include "fracture/fragments_across_ranks.hpp"
 #include "io/atomic_file.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
@@ -20,7 +22,16 @@ Fragments find_material_fragments(const Simulation& sim, const FragmentOptions& 
   const auto damage = ps.process_fields.find("damage");
   std::vector<std::uint8_t> flags =
       damage == ps.process_fields.end() ? std::vector<std::uint8_t>{} : failed_from_damage(damage->second);
-  Fragments out = find_fragments(fragment_input(ps, ps.material, flags), options);
+  const Communicator& comm = sim.particle_comm();
+  Fragments out;
+  if (!comm.distributed()) {
+    out = find_fragments(fragment_input(ps, ps.material, flags), options);
+  } else {  // the particles spread over the ranks: the search across them, labels of this rank's
+    RankFragmentWorkspace work;
+    FragmentsAcrossRanks across;
+    find_fragments_across_ranks(comm, {fragment_input(ps, ps.material, flags), ps.id, 0.0}, options, work, across);
+    out = std::move(across.found);
+  }
   if (failed) *failed = std::move(flags);
   return out;
 }

@@ -28,7 +28,9 @@ struct Scene;
 constexpr double kKmPerS = 10.0;  ///< km/s per cm/us
 
 /// The fragments of the current particles, grouped by material; `failed` receives the failed
-/// flags it used (damage >= 1; empty without a damage field) when given.
+/// flags it used (damage >= 1; empty without a damage field) when given. Particles spread over
+/// ranks (Simulation::particle_comm): the search across them (fracture/fragments_across_ranks.hpp):
+/// labels of this rank's particles, every fragment's summary on every rank.
 Fragments find_material_fragments(const Simulation& sim, const FragmentOptions& options,
                                   std::vector<std::uint8_t>* failed = nullptr);
 

@@ -53,7 +53,9 @@ class FragmentsMonitor final : public Monitor {
     return false;
   }
 
-  bool needs_every_particle(const Simulation& sim) const override { return times_.would_be_due(sim.time); }
+  /// The search runs across the ranks (find_material_fragments): no gather.
+  bool needs_every_particle(const Simulation&) const override { return false; }
+  bool ends_need_every_particle() const override { return false; }
 
   void finish(const Simulation& sim) override {
     if (searches_.empty() || searches_.back().time != sim.time) search(sim);

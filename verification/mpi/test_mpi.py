@@ -128,6 +128,52 @@ def test_two_ranks_of_two_threads_agree_with_serial_on_two_threads(label, scene,
     assert CASE.gate(f"{label}_np2_t2_agrees", worst, "<=", AGREEMENT_GATE, f"{label}: 2 ranks x 2 threads")
 
 
+def _fragment_rows(out: Path) -> list:
+    """fragments.csv's rows: (time, fragment, material, particles, failed, dust) exactly, and the mass."""
+    import csv
+    with open(Path(out) / "fragments.csv") as f:
+        return [((r["time_us"], r["fragment"], r["material"], r["particles"], r["failed"], r["dust"]),
+                 float(r["mass_g"])) for r in csv.DictReader(f)]
+
+
+# Whole fracture runs whose pieces span the ranks' blocks (the pulled bar's two halves cover two
+# blocks each on 4 ranks; the coarse EFP's plate and channel cover all three): the search across
+# ranks (fracture/fragments_across_ranks.hpp) must give the serial pieces, labels and colours.
+# A piece cut at a block edge would put its two parts on different fields (they share nodes):
+# the velocity-field dataset and every field after it would differ from serial.
+FRACTURE_RUNS = [
+    ("pulled_separated", VERIFICATION / "fracture/pulled_separated.toml", 4, []),
+    ("efp_coarse", VALIDATION / "efp/efp_4.0.toml", 3, ['grid.cell="0.1 cm"', 'run.end_time="50 us"']),
+]
+
+
+@pytest.mark.parametrize("label,scene,ranks,sets", FRACTURE_RUNS, ids=[r[0] for r in FRACTURE_RUNS])
+def test_fragments_across_ranks_are_the_serial_pieces(label, scene, ranks, sets, tmp_path):
+    s_out, m_out = tmp_path / "serial", tmp_path / f"np{ranks}"
+    rs = cr.run_serial(scene, s_out, 1, sets)
+    assert rs.returncode == 0, rs.stderr[-3000:]
+    rm = cr.run_mpi(scene, m_out, ranks, 1, sets)
+    assert rm.returncode == 0, rm.stderr[-3000:]
+    serial, mpi = cr.summary(s_out), cr.summary(m_out)
+    assert serial["steps"] == mpi["steps"]
+    for term in ("separation_fragments", "separation_searches", "separation_shared"):
+        assert mpi["ledger"][term] == serial["ledger"][term], term
+    assert serial["ledger"]["separation_fragments"] >= 2, "the run must break into pieces to test their search"
+    d = cr.field_differences(cr.last_snapshot_path(s_out), cr.last_snapshot_path(m_out))
+    assert d["same_ids"]
+    worst = max(d["fields"].values())
+    CASE.metric(f"{label}_np{ranks}_fragments_difference", worst, "1",
+                f"{label}: whole fracture run on {ranks} ranks, largest field difference from serial")
+    assert CASE.gate(f"{label}_np{ranks}_fragments_agree", worst, "<=", AGREEMENT_GATE,
+                     f"{label}: the pieces found across {ranks} ranks, fields against serial")
+    metrics_worst, mismatched = cr.metrics_difference(s_out, m_out)
+    assert not mismatched and metrics_worst <= AGREEMENT_GATE, (metrics_worst, mismatched)
+    if (s_out / "fragments.csv").exists():
+        a, b = _fragment_rows(s_out), _fragment_rows(m_out)
+        assert [k for k, _ in a] == [k for k, _ in b], "the monitor's fragments differ from serial"
+        assert all(abs(x - y) <= AGREEMENT_GATE * max(abs(x), 1e-30) for (_, x), (_, y) in zip(a, b))
+
+
 def _datasets_equal(a: Path, b: Path) -> bool:
     A, B = read_snapshot(a), read_snapshot(b)
     skip = ("time", "attrs", "path")  # the reader's additions

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <utility>
 
+#include "core/communicator.hpp"
 #include "core/fail_together.hpp"
 #include "fracture/fragments.hpp"
+#include "fracture/fragments_across_ranks.hpp"
 #include "scene/scene.hpp"
-#include "sim/gather.hpp"
 #include "sim/simulation.hpp"
 
 namespace inchm {
@@ -32,26 +34,49 @@ struct NeighbourScratch {
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
 };
 
-const std::vector<std::pair<std::int32_t, std::int32_t>>& neighbouring_fragments(const ParticleStore& ps, const Grid& g,
-                                                                                 const std::vector<std::int32_t>& label,
+/// The particles' centres and domain half-widths (of one store, or of a rank's local set).
+struct ParticleBoxes {
+  std::span<const double> x, y, half_x, half_y;
+};
+
+const std::vector<std::pair<std::int32_t, std::int32_t>>& neighbouring_fragments(const ParticleBoxes& ps, const Grid& g,
+                                                                                 std::span<const std::int32_t> label,
                                                                                  double margin,
                                                                                  NeighbourScratch& work) {
   const long nx = g.cells_x() + 1 + 2 * Grid::kGhost, ny = g.cells_y() + 1 + 2 * Grid::kGhost;
   const double h = g.h();
-  auto for_nodes = [&](std::size_t p, auto&& visit) {
+  struct Span {
+    long i0, i1, j0, j1;
+  };
+  auto reach = [&](std::size_t p) {
     const double rx = h * (1.0 + margin) + ps.half_x[p], ry = h * (1.0 + margin) + ps.half_y[p];
-    const long i0 = std::max(0L, static_cast<long>(std::ceil((ps.x[p] - rx - g.x_min()) / h)) + Grid::kGhost);
-    const long i1 = std::min(nx - 1, static_cast<long>(std::floor((ps.x[p] + rx - g.x_min()) / h)) + Grid::kGhost);
-    const long j0 = std::max(0L, static_cast<long>(std::ceil((ps.y[p] - ry - g.y_min()) / h)) + Grid::kGhost);
-    const long j1 = std::min(ny - 1, static_cast<long>(std::floor((ps.y[p] + ry - g.y_min()) / h)) + Grid::kGhost);
-    for (long j = j0; j <= j1; ++j)
-      for (long i = i0; i <= i1; ++i) visit(j * nx + i);
+    return Span{std::max(0L, static_cast<long>(std::ceil((ps.x[p] - rx - g.x_min()) / h)) + Grid::kGhost),
+                std::min(nx - 1, static_cast<long>(std::floor((ps.x[p] + rx - g.x_min()) / h)) + Grid::kGhost),
+                std::max(0L, static_cast<long>(std::ceil((ps.y[p] - ry - g.y_min()) / h)) + Grid::kGhost),
+                std::min(ny - 1, static_cast<long>(std::floor((ps.y[p] + ry - g.y_min()) / h)) + Grid::kGhost)};
+  };
+  // The nodes the particles reach: their box of the grid's nodes, not the whole grid (a rank's
+  // particles reach its part of it).
+  Span box{nx, -1, ny, -1};
+  for (std::size_t p = 0; p < label.size(); ++p) {
+    if (label[p] < 0) continue;
+    const Span r = reach(p);
+    box = {std::min(box.i0, r.i0), std::max(box.i1, r.i1), std::min(box.j0, r.j0), std::max(box.j1, r.j1)};
+  }
+  auto& pairs = work.pairs;
+  pairs.clear();
+  if (box.i1 < box.i0 || box.j1 < box.j0) return pairs;
+  const long width = box.i1 - box.i0 + 1;
+  auto for_nodes = [&](std::size_t p, auto&& visit) {
+    const Span r = reach(p);
+    for (long j = r.j0; j <= r.j1; ++j)
+      for (long i = r.i0; i <= r.i1; ++i) visit((j - box.j0) * width + (i - box.i0));
   };
   std::vector<std::int32_t>& first = work.first;
-  first.assign(static_cast<std::size_t>(nx * ny), -1);
+  first.assign(static_cast<std::size_t>(width * (box.j1 - box.j0 + 1)), -1);
   std::vector<std::uint8_t>& shared = work.shared;
   shared.assign(first.size(), 0);
-  for (std::size_t p = 0; p < ps.size(); ++p) {
+  for (std::size_t p = 0; p < label.size(); ++p) {
     const std::int32_t f = label[p];
     if (f < 0) continue;
     for_nodes(p, [&](long n) {
@@ -64,9 +89,9 @@ const std::vector<std::pair<std::int32_t, std::int32_t>>& neighbouring_fragments
   // (the sort below was 5.6 % of an EFP step at 0.1 cm).
   auto& at_node = work.at_node;
   at_node.clear();
-  at_node.reserve(ps.size() / 8 + 64);  // room from the start, as the fragment search's lists
+  at_node.reserve(label.size() / 8 + 64);  // room from the start, as the fragment search's lists
   std::fill(first.begin(), first.end(), -1);
-  for (std::size_t p = 0; p < ps.size(); ++p) {
+  for (std::size_t p = 0; p < label.size(); ++p) {
     const std::int32_t f = label[p];
     if (f < 0) continue;
     for_nodes(p, [&](long n) {
@@ -78,9 +103,7 @@ const std::vector<std::pair<std::int32_t, std::int32_t>>& neighbouring_fragments
   }
   std::sort(at_node.begin(), at_node.end());
   at_node.erase(std::unique(at_node.begin(), at_node.end()), at_node.end());
-  auto& pairs = work.pairs;
-  pairs.clear();
-  pairs.reserve(ps.size() / 8 + 64);
+  pairs.reserve(label.size() / 8 + 64);
   for (std::size_t a = 0; a < at_node.size();) {
     std::size_t b = a;
     while (b < at_node.size() && at_node[b].first == at_node[a].first) ++b;
@@ -170,27 +193,34 @@ class SeparationProcess final : public Process {
   void assign(Simulation& sim) const {
     since_ = 0;
     failures_at_search_ = sim.ledger_total("fracture_failures");
-    if (!sim.comm().distributed()) {
-      colour_pieces(sim, sim.particles, body_);
-      return;
-    }
-    // Across ranks: every rank searches all particles (ordered by id: the serial order) and
-    // keeps its own particles' fields (sim/gather.hpp; the distributed search is not built).
-    gather_particles(sim, whole_, true, &where_, Gathered::Pieces);
-    ParticleStore& all = whole_.store;
-    colour_pieces(sim, all, all.process_fields.at("body"));
-    for (std::size_t p = 0; p < sim.particles.size(); ++p) sim.particles.field[p] = all.field[where_[p]];
+    colour_pieces(sim);
   }
 
-  /// The fragments of the particles `ps` (of bodies `body`), each given a field in ps.field.
-  void colour_pieces(Simulation& sim, ParticleStore& ps, const std::vector<double>& body) const {
+  /// The fragments of the particles, each given a field in sim.particles.field.
+  void colour_pieces(Simulation& sim) const {
+    ParticleStore& ps = sim.particles;
     group_.resize(ps.size());
-    for (std::size_t p = 0; p < ps.size(); ++p) group_[p] = static_cast<std::int32_t>(body[p]);
+    for (std::size_t p = 0; p < ps.size(); ++p) group_[p] = static_cast<std::int32_t>(body_[p]);
     const auto it = ps.process_fields.find("damage");
     if (it == ps.process_fields.end()) failed_.clear();
     else failed_from_damage(it->second, failed_);
-    find_fragments(fragment_input(ps, group_, failed_), options_, search_, found_);
-    const Fragments& found = found_;
+    const Communicator& comm = sim.comm();
+    // The particles whose shared nodes are looked at, and their fragments: this store's, or a
+    // rank's own and halo particles (fracture/fragments_across_ranks.hpp). The halo reaches as
+    // far as the nodes two pieces may share (margin 1 below).
+    ParticleBoxes boxes{ps.x, ps.y, ps.half_x, ps.half_y};
+    std::span<const std::int32_t> boxes_label;
+    if (!comm.distributed()) {
+      find_fragments(fragment_input(ps, group_, failed_), options_, search_, found_);
+      boxes_label = found_.label;
+    } else {
+      const RankFragmentInput in{fragment_input(ps, group_, failed_), ps.id, 2.0 * sim.grid.h()};
+      find_fragments_across_ranks(comm, in, options_, across_work_, across_);
+      const LocalParticles& local = across_.local;
+      boxes = {local.x, local.y, local.half_x, local.half_y};
+      boxes_label = local.label;
+    }
+    const Fragments& found = comm.distributed() ? across_.found : found_;
     // Colouring units: every piece with intact particles is one; a body's dust (failed
     // particles out of reach of any intact one) is one more, its debris: debris carries no
     // tension, so sharing a field among it only averages the velocities of debris particles
@@ -223,13 +253,14 @@ class SeparationProcess final : public Process {
       unit_mass[unit_of[f]] += frag.mass;
     }
     const auto k = static_cast<std::int32_t>(unit_mass.size());
+    auto unit = [&](std::int32_t label) { return label < 0 ? -1 : unit_of[label]; };
     auto& unit_label = unit_label_;
-    unit_label.resize(found.label.size());
-    for (std::size_t p = 0; p < unit_label.size(); ++p)
-      unit_label[p] = found.label[p] < 0 ? -1 : unit_of[found.label[p]];
+    unit_label.resize(boxes_label.size());
+    for (std::size_t p = 0; p < unit_label.size(); ++p) unit_label[p] = unit(boxes_label[p]);
     // Pieces that share a node now, or would once they have moved a cell (the particles move
     // less than a cell a step, and a piece keeps its field until the next search).
-    const auto& pairs = neighbouring_fragments(ps, sim.grid, unit_label, 1.0, neighbours_);
+    const auto& pairs =
+        shared_across_ranks(comm, neighbouring_fragments(boxes, sim.grid, unit_label, 1.0, neighbours_));
     // Adjacency lists (CSR) and a greedy colouring in label order.
     auto& degree = degree_;
     degree.assign(static_cast<std::size_t>(k) + 1, 0);
@@ -259,11 +290,28 @@ class SeparationProcess final : public Process {
       }
       colour_[f] = c;
     }
-    for (std::size_t p = 0; p < ps.size(); ++p) ps.field[p] = unit_label[p] < 0 ? 0 : colour_[unit_label[p]];
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+      const std::int32_t u = unit(found.label[p]);
+      ps.field[p] = u < 0 ? 0 : colour_[u];
+    }
     if (!sim.books_node_terms()) return;  // every rank found the same
     sim.ledger["separation_fragments"] = static_cast<double>(found.fragments.size());
     sim.ledger["separation_shared"] += shared;
     sim.ledger["separation_searches"] += 1.0;
+  }
+
+  /// The pairs every rank found, on every rank (sorted, unique); on one rank `pairs` itself.
+  const std::vector<std::pair<std::int32_t, std::int32_t>>& shared_across_ranks(
+      const Communicator& comm, const std::vector<std::pair<std::int32_t, std::int32_t>>& pairs) const {
+    if (!comm.distributed()) return pairs;
+    flat_.clear();
+    for (const auto& [a, b] : pairs) flat_.insert(flat_.end(), {a, b});
+    const std::vector<std::int32_t> all = comm.all_gather(std::span<const std::int32_t>(flat_));
+    all_pairs_.clear();
+    for (std::size_t k = 0; k + 1 < all.size(); k += 2) all_pairs_.emplace_back(all[k], all[k + 1]);
+    std::sort(all_pairs_.begin(), all_pairs_.end());
+    all_pairs_.erase(std::unique(all_pairs_.begin(), all_pairs_.end()), all_pairs_.end());
+    return all_pairs_;
   }
 
   std::vector<double>& body_;
@@ -281,8 +329,11 @@ class SeparationProcess final : public Process {
   mutable NeighbourScratch neighbours_;
   mutable std::vector<std::int32_t> unit_of_, debris_of_body_, unit_label_, degree_, adjacent_, fill_;
   mutable std::vector<double> unit_mass_;
-  mutable GatherScratch whole_;  // a distributed run's particles of every rank, and where this rank's are in it
-  mutable std::vector<std::size_t> where_;
+  // A distributed run's search across the ranks and its result, and the gathered node pairs.
+  mutable RankFragmentWorkspace across_work_;
+  mutable FragmentsAcrossRanks across_;
+  mutable std::vector<std::int32_t> flat_;
+  mutable std::vector<std::pair<std::int32_t, std::int32_t>> all_pairs_;
 };
 
 }  // namespace

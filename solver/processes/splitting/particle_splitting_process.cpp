@@ -23,8 +23,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
+#include <string>
 
+#include "core/errors.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
@@ -72,10 +75,17 @@ class ParticleSplittingProcess final : public Process {
     // the order of the parents' ids: the ids a serial run gives whenever its store is in id
     // order (no numerics.sort_interval), whatever the rank count.
     const long splits = static_cast<long>(parents_.size());
-    if ((comm.distributed() ? comm.sum(splits) : splits) == 0) return;  // the usual step: nothing allocated
-    std::int32_t next_id = 0;
-    for (std::size_t p = 0; p < n; ++p) next_id = std::max(next_id, ps.id[p]);
-    next_id = static_cast<std::int32_t>(comm.max(static_cast<long>(next_id)) + 1);
+    const long all_splits = comm.distributed() ? comm.sum(splits) : splits;
+    if (all_splits == 0) return;  // the usual step: nothing allocated
+    std::int32_t largest_id = 0;
+    for (std::size_t p = 0; p < n; ++p) largest_id = std::max(largest_id, ps.id[p]);
+    const long largest = comm.max(static_cast<long>(largest_id));
+    // Ids are 32-bit: a run whose children would pass the largest stops (every rank alike: the
+    // same totals), with its last dump, rather than wrap round to ids already taken.
+    if (largest + 3 * all_splits > std::numeric_limits<std::int32_t>::max())
+      throw NumericalFailure("particle splitting: " + std::to_string(3 * all_splits) + " new particle ids after id " +
+                             std::to_string(largest) + " would pass 2^31 - 1 (ids are 32-bit; docs/mpi.md)");
+    auto next_id = static_cast<std::int32_t>(largest + 1);
     child_ids_.clear();
     if (comm.distributed()) {
       std::vector<std::int32_t> mine(parents_.size());
