@@ -122,7 +122,6 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
   local.failed.resize(n);
   work.local_of_own.resize(n_own);
   work.local_of_halo.resize(n_halo);
-  work.shared.assign(n, 0);
   std::vector<std::uint8_t> is_own(n, 0);
   for (std::size_t l = 0; l < n; ++l) {
     const std::size_t src = order[l].second;
@@ -139,11 +138,8 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
       local.half_x[l] = halo_reals[4 * h + 2], local.half_y[l] = halo_reals[4 * h + 3];
       local.group[l] = halo_ints[3 * h + 1], local.failed[l] = static_cast<std::uint8_t>(halo_ints[3 * h + 2]);
       work.local_of_halo[h] = static_cast<std::int32_t>(l);
-      work.shared[l] = 1;
     }
   }
-  for (const auto& list : work.sent)
-    for (std::size_t p : list) work.shared[static_cast<std::size_t>(work.local_of_own[p])] = 1;
 
   // The pairs within reach on the local set: every pair with one of this rank's particles.
   const FragmentInput li{local.x, local.y, local.half_x, local.half_y, {}, {}, {}, local.group, local.failed};
@@ -154,18 +150,42 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
   DisjointSets intact(w.intact_parent, n), dust(w.dust_parent, n);
   fragment_detail::apply_pairs(li, w, intact);
   auto active = [&](std::size_t l) { return w.active[l] != 0; };
-  auto root_id = [&](DisjointSets& sets, std::size_t l) { return local.id[sets.find(static_cast<std::int32_t>(l))]; };
 
-  // Intact pieces joined across ranks: key = the smallest intact id of the piece.
-  std::vector<std::int32_t>& key = work.key;
-  key.assign(n, kNone);
-  std::vector<std::int32_t> pairs;
+  // The owners' values of a per-local-particle array at the halo particles (one exchange).
+  auto from_owners = [&](const std::vector<std::int32_t>& per_local) {
+    std::vector<std::vector<std::int32_t>> send(ranks);
+    for (std::size_t s = 0; s < ranks; ++s)
+      for (std::size_t p : work.sent[s]) send[s].push_back(per_local[static_cast<std::size_t>(work.local_of_own[p])]);
+    return comm.exchange(send);
+  };
+  // Pieces that meet across ranks: a halo particle is in one of this rank's local pieces and in
+  // one of its owner's; each such pair of local roots once (a piece crossing a block edge gives
+  // a few pairs, not one a particle), gathered and united on every rank.
   IdClosure closure;
+  std::vector<std::int32_t>& key = work.key;
+  auto join_across = [&](DisjointSets& sets, auto&& member) {
+    key.assign(n, kNone);
+    for (std::size_t l = 0; l < n; ++l)
+      if (member(l)) key[l] = local.id[sets.find(static_cast<std::int32_t>(l))];
+    const std::vector<std::int32_t> owners_root = from_owners(key);
+    std::vector<std::pair<std::int32_t, std::int32_t>> joins;
+    for (std::size_t h = 0; h < n_halo; ++h) {
+      const auto l = static_cast<std::size_t>(work.local_of_halo[h]);
+      if (member(l) && owners_root[h] != kNone && owners_root[h] != key[l]) joins.emplace_back(key[l], owners_root[h]);
+    }
+    std::sort(joins.begin(), joins.end());
+    joins.erase(std::unique(joins.begin(), joins.end()), joins.end());
+    std::vector<std::int32_t> flat;
+    for (const auto& [a, b] : joins) flat.insert(flat.end(), {a, b});
+    closure.build(comm, flat);
+  };
+
+  // Intact pieces: key = the smallest intact id of the piece.
+  auto intact_member = [&](std::size_t l) { return active(l) && !local.failed[l]; };
+  join_across(intact, intact_member);
+  std::vector<std::int32_t> intact_key(n, kNone);
   for (std::size_t l = 0; l < n; ++l)
-    if (active(l) && !local.failed[l] && work.shared[l]) pairs.insert(pairs.end(), {local.id[l], root_id(intact, l)});
-  closure.build(comm, pairs);
-  for (std::size_t l = 0; l < n; ++l)
-    if (active(l) && !local.failed[l]) key[l] = closure.root(root_id(intact, l));
+    if (intact_member(l)) intact_key[l] = closure.root(key[l]);
 
   // Failed particles: the key of their nearest intact particle's piece; the halo's from its
   // owner (the halo covers its own particles' reach, not the halo's).
@@ -173,12 +193,9 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
   attached.assign(n, kNone);
   for (std::size_t l = 0; l < n; ++l)
     if (active(l) && local.failed[l] && w.nearest[l] != kNone)
-      attached[l] = key[static_cast<std::size_t>(w.nearest[l])];
+      attached[l] = intact_key[static_cast<std::size_t>(w.nearest[l])];
   auto refresh_halo = [&] {
-    std::vector<std::vector<std::int32_t>> send(ranks);
-    for (std::size_t s = 0; s < ranks; ++s)
-      for (std::size_t p : work.sent[s]) send[s].push_back(attached[static_cast<std::size_t>(work.local_of_own[p])]);
-    const std::vector<std::int32_t> got = comm.exchange(send);
+    const std::vector<std::int32_t> got = from_owners(attached);
     for (std::size_t h = 0; h < n_halo; ++h) attached[static_cast<std::size_t>(work.local_of_halo[h])] = got[h];
   };
   refresh_halo();
@@ -191,13 +208,10 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
   // Dust: the unattached failed particles in reach of each other, joined across ranks.
   for (const auto& [p, q] : w.failed_pairs)
     if (attached[p] == kNone && attached[q] == kNone) dust.unite(p, q);
-  pairs.clear();
   auto orphan = [&](std::size_t l) { return active(l) && local.failed[l] && attached[l] == kNone; };
+  join_across(dust, orphan);
   for (std::size_t l = 0; l < n; ++l)
-    if (orphan(l) && work.shared[l]) pairs.insert(pairs.end(), {local.id[l], root_id(dust, l)});
-  closure.build(comm, pairs);
-  for (std::size_t l = 0; l < n; ++l)
-    if (active(l) && local.failed[l]) key[l] = orphan(l) ? closure.root(root_id(dust, l)) : attached[l];
+    key[l] = intact_member(l) ? intact_key[l] : orphan(l) ? closure.root(key[l]) : attached[l];
 
   // This rank's sums of each piece over its own particles, in id order; gathered, added in
   // rank order.

@@ -10,9 +10,11 @@
 ///   Each rank then holds every particle within reach of its own: its local set, own and halo,
 ///   ordered by id, so ties go to the smaller id as in the search over the id-ordered whole.
 /// - Intact links: a union-find over the local set (roots: the smallest id); the pieces that
-///   meet across ranks are joined through the particles held by two ranks (owner and halo): the
-///   (id, local root) pairs of those particles are gathered, united on every rank (roots: the
-///   smallest id again, so a piece's root is its smallest intact id, whatever the rank count).
+///   meet across ranks are joined through the particles held by two ranks: each halo particle's
+///   owner sends its local root, each distinct pair (this rank's local root, the owner's) is
+///   gathered (a piece crossing a block edge gives a few, not one a particle) and united on every
+///   rank (roots: the smallest id again, so a piece's root is its smallest intact id, whatever the
+///   rank count).
 /// - Failed particles: each rank attaches its own (the halo covers their reach) to the piece of
 ///   the nearest intact particle; the failed-link passes run on the local set with the halo's
 ///   attachments taken from their owners after every pass (one exchange a pass).
@@ -21,9 +23,10 @@
 ///   are gathered and added in rank order; the labels follow each piece's smallest id.
 /// Every rank then has every fragment's summary, and a label for each particle of its local set.
 ///
-/// Cost a search: the halo (particles within reach of a block edge) sent to the neighbours; the
-/// (id, root) pairs of the halo and the partial sums of the pieces gathered to every rank
-/// (O(the halos of all ranks) + O(pieces x ranks)); no rank holds another's bulk.
+/// Cost a search: the halo (particles within reach of a block edge) sent to the neighbours, and
+/// its roots and attachments once each and once a failed-link pass; the pairs of local roots
+/// and the partial sums of the pieces gathered to every rank (O(pieces crossing block edges) +
+/// O(pieces x ranks)); no rank holds another's bulk.
 /// The summaries' sums run in another order than the serial search's (round-off).
 
 #include <cstdint>
@@ -66,7 +69,6 @@ struct RankFragmentWorkspace {
   FragmentWorkspace search;
   std::vector<std::vector<std::size_t>> sent;  ///< per rank: this rank's particles sent to its halo
   std::vector<std::int32_t> local_of_own, local_of_halo, key, attached_to;
-  std::vector<std::uint8_t> shared;  ///< per local particle: held by another rank too
 };
 
 /// The fragments of every rank's particles (collective: every rank calls it). On one rank: the
