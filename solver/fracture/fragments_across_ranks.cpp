@@ -58,6 +58,28 @@ class IdClosure {
   std::vector<std::size_t> parent_;
 };
 
+/// Sorts (key, value) pairs by key, stably; keys are ids (>= 0). Passes of 11-bit digits, as
+/// many as the largest key needs (two below 4 194 304): O(n), where a comparison sort of the
+/// local set and of the pieces' members was a third of a search (EFP 4.0 on 2 ranks: 15 and
+/// 19 ms of 70); 2048 buckets keep the scattered writes in cache.
+template <class Value>
+void sort_by_id(std::vector<std::pair<std::int32_t, Value>>& v, std::vector<std::pair<std::int32_t, Value>>& other) {
+  constexpr int kBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  std::uint32_t largest = 0;
+  for (const auto& e : v) largest = std::max(largest, static_cast<std::uint32_t>(e.first));
+  other.resize(v.size());
+  std::array<std::size_t, kBuckets + 1> start{};
+  for (int shift = 0; shift == 0 || (shift < 32 && (largest >> shift) != 0); shift += kBits) {
+    start.fill(0);
+    auto digit = [shift](std::int32_t id) { return (static_cast<std::uint32_t>(id) >> shift) & (kBuckets - 1); };
+    for (const auto& e : v) ++start[digit(e.first) + 1];
+    for (std::size_t d = 0; d < kBuckets; ++d) start[d + 1] += start[d];
+    for (const auto& e : v) other[start[digit(e.first)]++] = e;
+    v.swap(other);
+  }
+}
+
 /// One rank's sums over its particles of one piece, as gathered: the piece's key (its root's
 /// id), its smallest id, group, dust flag, then the sums and extents.
 enum Partial { kKey, kFirst, kGroup, kDust, kMass, kCount, kFailed, kMx, kMy, kMu, kMw, kX0, kX1, kY0, kY1, kWidth };
@@ -112,33 +134,39 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
 
   // The local set, ordered by id: index order is id order, as in the id-ordered whole.
   const std::size_t n = n_own + n_halo;
-  std::vector<std::pair<std::int32_t, std::size_t>> order(n);  // (id, source: own p, or n_own + halo h)
+  auto& order = work.order;  // (id, source: own p, or n_own + halo h)
+  order.resize(n);
   for (std::size_t p = 0; p < n_own; ++p) order[p] = {in.id[p], p};
   for (std::size_t h = 0; h < n_halo; ++h) order[n_own + h] = {halo_ints[3 * h], n_own + h};
-  std::sort(order.begin(), order.end());
+  sort_by_id(order, work.order_scratch);  // ids are unique: the order of (id, source) pairs
   LocalParticles& local = out.local;
   for (auto* v : {&local.x, &local.y, &local.half_x, &local.half_y}) v->resize(n);
   for (auto* v : {&local.id, &local.group, &local.label}) v->resize(n);
   local.failed.resize(n);
   work.local_of_own.resize(n_own);
   work.local_of_halo.resize(n_halo);
-  std::vector<std::uint8_t> is_own(n, 0);
+  std::vector<std::uint8_t>& is_own = work.is_own;
+  is_own.assign(n, 0);
   for (std::size_t l = 0; l < n; ++l) {
     const std::size_t src = order[l].second;
     local.id[l] = order[l].first;
-    if (src < n_own) {
-      local.x[l] = own.x[src], local.y[l] = own.y[src];
-      local.half_x[l] = own.half_x[src], local.half_y[l] = own.half_y[src];
-      local.group[l] = group_of(src), local.failed[l] = failed_of(src);
-      work.local_of_own[src] = static_cast<std::int32_t>(l);
-      is_own[l] = 1;
-    } else {
-      const std::size_t h = src - n_own;
-      local.x[l] = halo_reals[4 * h], local.y[l] = halo_reals[4 * h + 1];
-      local.half_x[l] = halo_reals[4 * h + 2], local.half_y[l] = halo_reals[4 * h + 3];
-      local.group[l] = halo_ints[3 * h + 1], local.failed[l] = static_cast<std::uint8_t>(halo_ints[3 * h + 2]);
-      work.local_of_halo[h] = static_cast<std::int32_t>(l);
-    }
+    if (src < n_own) work.local_of_own[src] = static_cast<std::int32_t>(l), is_own[l] = 1;
+    else work.local_of_halo[src - n_own] = static_cast<std::int32_t>(l);
+  }
+  // Filled in the sources' order (reading the store in its order, writing the id order: the
+  // store is sorted by cell, not by id, and gathering reads in id order missed the cache).
+  for (auto* v : {&work.mass, &work.u, &work.w}) v->resize(n);
+  for (std::size_t p = 0; p < n_own; ++p) {
+    const auto l = static_cast<std::size_t>(work.local_of_own[p]);
+    local.x[l] = own.x[p], local.y[l] = own.y[p], local.half_x[l] = own.half_x[p], local.half_y[l] = own.half_y[p];
+    local.group[l] = group_of(p), local.failed[l] = failed_of(p);
+    work.mass[l] = own.mass[p], work.u[l] = own.u[p], work.w[l] = own.w[p];
+  }
+  for (std::size_t h = 0; h < n_halo; ++h) {
+    const auto l = static_cast<std::size_t>(work.local_of_halo[h]);
+    local.x[l] = halo_reals[4 * h], local.y[l] = halo_reals[4 * h + 1];
+    local.half_x[l] = halo_reals[4 * h + 2], local.half_y[l] = halo_reals[4 * h + 3];
+    local.group[l] = halo_ints[3 * h + 1], local.failed[l] = static_cast<std::uint8_t>(halo_ints[3 * h + 2]);
   }
 
   // The pairs within reach on the local set: every pair with one of this rank's particles.
@@ -215,10 +243,11 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
 
   // This rank's sums of each piece over its own particles, in id order; gathered, added in
   // rank order.
-  std::vector<std::pair<std::int32_t, std::size_t>> members;  // (key, local index)
+  auto& members = work.members;  // (key, local index)
+  members.clear();
   for (std::size_t l = 0; l < n; ++l)
     if (is_own[l] && active(l)) members.emplace_back(key[l], l);
-  std::sort(members.begin(), members.end());
+  sort_by_id(members, work.members_scratch);  // stable: each piece's members stay in id order
   std::vector<double> partial;
   for (std::size_t a = 0; a < members.size();) {
     std::array<double, kWidth> s{};
@@ -229,12 +258,11 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
     std::size_t b = a;
     for (; b < members.size() && members[b].first == members[a].first; ++b) {
       const std::size_t l = members[b].second;
-      const auto p = static_cast<std::size_t>(order[l].second);  // own index
-      const double m = own.mass[p];
+      const double m = work.mass[l], x = local.x[l], y = local.y[l];
       s[kMass] += m, s[kCount] += 1, s[kFailed] += local.failed[l];
-      s[kMx] += m * own.x[p], s[kMy] += m * own.y[p], s[kMu] += m * own.u[p], s[kMw] += m * own.w[p];
-      s[kX0] = std::min(s[kX0], own.x[p] - own.half_x[p]), s[kX1] = std::max(s[kX1], own.x[p] + own.half_x[p]);
-      s[kY0] = std::min(s[kY0], own.y[p] - own.half_y[p]), s[kY1] = std::max(s[kY1], own.y[p] + own.half_y[p]);
+      s[kMx] += m * x, s[kMy] += m * y, s[kMu] += m * work.u[l], s[kMw] += m * work.w[l];
+      s[kX0] = std::min(s[kX0], x - local.half_x[l]), s[kX1] = std::max(s[kX1], x + local.half_x[l]);
+      s[kY0] = std::min(s[kY0], y - local.half_y[l]), s[kY1] = std::max(s[kY1], y + local.half_y[l]);
     }
     partial.insert(partial.end(), s.begin(), s.end());
     a = b;

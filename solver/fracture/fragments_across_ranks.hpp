@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "fracture/fragments.hpp"
@@ -69,6 +70,9 @@ struct RankFragmentWorkspace {
   FragmentWorkspace search;
   std::vector<std::vector<std::size_t>> sent;  ///< per rank: this rank's particles sent to its halo
   std::vector<std::int32_t> local_of_own, local_of_halo, key, attached_to;
+  std::vector<std::uint8_t> is_own;  ///< per local particle
+  std::vector<double> mass, u, w;    ///< per local particle (own ones only set)
+  std::vector<std::pair<std::int32_t, std::size_t>> order, order_scratch, members, members_scratch;
 };
 
 /// The fragments of every rank's particles (collective: every rank calls it). On one rank: the
