@@ -5,25 +5,11 @@
 #include <limits>
 
 #include "eos/eos_lanes.hpp"
+#include "eos/state_batch.hpp"
 #include "particles/consecutive_runs.hpp"
 
 namespace inchm {
 namespace {
-
-/// Batched loop shared by both forms: virtual dispatch once per material, the state inline.
-template <class Model>
-void evaluate_batch(const Model& model, const EosBatch& b) {
-  const auto& idx = *b.particles;
-  const std::size_t n = idx.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto p = static_cast<std::size_t>(idx[k]);
-    double pressure = 0, c2 = 0;
-    model.state(b.density[p], b.energy[p], pressure, c2);
-    b.pressure[p] = pressure;
-    b.sound_speed[p] = std::sqrt(std::max(0.0, c2));
-  }
-}
 
 /// The root of P(rho, e) = 0 above rho (where P < 0): a bracket grown by 25 % steps until P >= 0
 /// at its top, then bisection to a relative width of 1e-14 (about 50 EOS calls; only failed,
@@ -88,7 +74,7 @@ void MieGruneisen::state(double rho, double e, double& p, double& c2) const {
 }
 
 void MieGruneisen::evaluate(const EosBatch& b) const {
-  if (integer_n1_ < 0) return evaluate_batch(*this, b);  // std::pow: no lane kernel gives its bits
+  if (integer_n1_ < 0) return evaluate_state_batch(*this, b);  // std::pow: no lane kernel gives its bits
   for_consecutive_runs(
       *b.particles,
       [&](std::size_t p, std::size_t n) {
@@ -179,7 +165,7 @@ void MieGruneisenUsUp::state(double rho, double e, double& p, double& c2) const 
   c2 = (dpr - g * der) * rho0_ / (rho * rho) + g * p / (rho * rho);
 }
 
-void MieGruneisenUsUp::evaluate(const EosBatch& b) const { evaluate_batch(*this, b); }
+void MieGruneisenUsUp::evaluate(const EosBatch& b) const { evaluate_state_batch(*this, b); }
 
 double MieGruneisenUsUp::zero_pressure_density(double rho, double e) const { return zero_pressure_root(*this, rho, e); }
 

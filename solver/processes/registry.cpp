@@ -4,6 +4,7 @@
 // terms and snapshot datasets are listed.
 #include "processes/body_force/body_force_process.hpp"
 #include "processes/contact/contact_process.hpp"
+#include "processes/detonation/detonation_process.hpp"
 #include "processes/fracture/fracture_process.hpp"
 #include "processes/process.hpp"
 #include "processes/reprojection/reprojection_process.hpp"
@@ -20,7 +21,7 @@ const ProcessRegistry& process_registry() {
   static const ProcessRegistry registry{
       body_force_process(),         contact_process(),      reprojection_process(),    strength_process(),
       fracture_process(),           separation_process(),   shock_smoothing_process(), stability_audit_process(),
-      particle_splitting_process(), volume_audit_process(),
+      particle_splitting_process(), volume_audit_process(), detonation_process(),
   };
   return registry;
 }

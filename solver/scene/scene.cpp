@@ -304,14 +304,15 @@ toml::table parse_scene_text(const std::string& text, const std::string& file,
 
 /// Every top-level key must name a block.
 void reject_unknown_blocks(const toml::table& root, const std::string& file) {
-  const std::vector<std::string> known{"run",       "grid",   "numerics",   "viscosity", "boundaries", "output",
-                                       "materials", "bodies", "body_force", "monitors",  "contact",    "events"};
+  const std::vector<std::string> known{"run",     "grid",      "numerics",  "viscosity",  "boundaries",
+                                       "output",  "materials", "bodies",    "body_force", "monitors",
+                                       "contact", "events",    "detonation"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
       throw InputError(where_of(node, file),
                        "unknown block '" + std::string(key.str()) +
                            "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
-                           "bodies, body_force, monitors, contact, events)");
+                           "bodies, body_force, monitors, contact, events, detonation)");
   }
 }
 
@@ -518,6 +519,23 @@ void read_body_force(Scene& s, const toml::table& root) {
 
 /// The optional [contact]: its presence gives every body its own velocity field (2 to 64 bodies;
 /// one is enough with fields = "fragments").
+/// The optional [detonation]: a programmed burn of one material whose EOS is its products'.
+void read_detonation(Scene& s, const toml::table& root) {
+  const toml::node* dn = root.get("detonation");
+  if (!dn) return;
+  if (!dn->is_table()) throw InputError(where_of(*dn, s.file), "'detonation' must be a table [detonation]");
+  s.detonation = read_block(*dn->as_table(), specs::detonation(), s.file, "detonation");
+  const Block& b = *s.detonation;
+  const auto& names = s.material_names;
+  if (std::find(names.begin(), names.end(), b.text("material")) == names.end())
+    b.fail("material", "no material named '" + b.text("material") + "'");
+  if (b.reals("points").size() % 2 != 0) b.fail("points", "expected a flat list x0, y0, x1, y1, ... (pairs)");
+  if (b.reals("segments").size() % 4 != 0)
+    b.fail("segments", "expected a flat list of segments x0, y0, x1, y1, ... (four numbers each)");
+  if (b.reals("points").empty() && b.reals("segments").empty())
+    b.fail("points", "give the initiation: points (x, y pairs) or segments (x0, y0, x1, y1 each)");
+}
+
 void read_contact(Scene& s, const toml::table& root) {
   const toml::node* ct = root.get("contact");
   if (!ct) return;
@@ -709,6 +727,7 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   read_bodies(s, root);
   read_body_force(s, root);
   read_contact(s, root);
+  read_detonation(s, root);
   check_node_memory(s);
   read_monitors(s, root);
   read_events(s, root);
@@ -777,6 +796,8 @@ std::string scene_reference_markdown() {
   os << "\n## Contact\n\nOptional `[contact]` block (absent: the bodies share one velocity field and stick where they "
         "touch).\n\n";
   os << block_reference_markdown(specs::contact());
+  os << "\n## Detonation\n\nOptional `[detonation]` block (absent: no explosive burns).\n\n";
+  os << block_reference_markdown(specs::detonation());
   os << "\n## Events\n\nOptional `[[events]]` tables: what the run does at given times or steps.\n\n";
   os << block_reference_markdown(specs::event());
   return os.str();

@@ -83,6 +83,7 @@ struct Scene {
   std::vector<Block> monitor_blocks;  ///< [[monitors]] (measurements during the run)
   std::vector<Block> event_blocks;    ///< [[events]]: the interrupt table (sim/events.hpp)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
+  std::optional<Block> detonation;    ///< [detonation]: a programmed burn of one explosive material (M17)
   std::vector<std::string> overrides;
   /// What was read but probably not meant (bare numbers in dimensional keys, bodies partly
   /// outside the grid): file ones by line, then the --set ones. The command line prints them on

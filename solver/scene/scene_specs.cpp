@@ -334,3 +334,29 @@ const BlockSpec& contact() {
 }
 
 }  // namespace inchm::scene::specs
+
+namespace inchm::scene::specs {
+
+const BlockSpec& detonation() {
+  static const BlockSpec s{
+      "detonation",
+      "A programmed burn (M17): the detonation front runs through one explosive material at the speed D from the "
+      "initiation points and segments; each particle lights at t0 + (straight-line distance) / D, its burn "
+      "fraction F rises from 0 to 1 over ramp_cells cells of the front's travel, its pressure is F times its EOS's "
+      "(the products', e.g. type = \"jwl\"), and the chemical energy q is released into its internal energy as F "
+      "rises (booked as detonation_energy). Definitions: solver/processes/detonation/.",
+      {text("material", "", "the explosive material (its EOS is the detonation products')"),
+       quantity("speed", "", units::velocity(), "detonation speed D (e.g. \"6.93 km/s\")", "> 0"),
+       quantity("energy", "", units::specific_energy(),
+                "chemical energy released per unit mass q (e.g. \"4.29 MJ/kg\"); for a CJ detonation of an ideal-gas "
+                "product, q = D^2 / (2 (gamma^2 - 1))",
+                ">= 0"),
+       quantity_list("points", "[]", units::length(), "initiation points as a flat list x0, y0, x1, y1, ..."),
+       quantity_list("segments", "[]", units::length(),
+                     "initiation segments (lines lit at once) as a flat list x0, y0, x1, y1 per segment"),
+       quantity("time", "0", units::time(), "initiation time t0", ">= 0"),
+       quantity("ramp_cells", "2", units::dimensionless(), "cells of front travel over which F rises 0 -> 1", "> 0")}};
+  return s;
+}
+
+}  // namespace inchm::scene::specs

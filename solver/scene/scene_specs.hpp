@@ -20,6 +20,7 @@ const BlockSpec& polygon();
 const BlockSpec& gravity();
 const BlockSpec& manufactured_wave();
 const BlockSpec& contact();
+const BlockSpec& detonation();
 const BlockSpec& event();
 
 }  // namespace inchm::scene::specs
