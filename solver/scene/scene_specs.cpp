@@ -355,6 +355,11 @@ const BlockSpec& detonation() {
        quantity_list("segments", "[]", units::length(),
                      "initiation segments (lines lit at once) as a flat list x0, y0, x1, y1 per segment"),
        quantity("time", "0", units::time(), "initiation time t0", ">= 0"),
+       choice("lighting", "\"straight\"", {"straight", "around_obstacles"},
+              "straight: t0 + straight-line distance / D (an explosive the front crosses in straight lines); "
+              "around_obstacles: the first arrival through the explosive only, by fast marching on the grid's nodes "
+              "(the front goes around inert material and voids; error O(h); explosive it never reaches never "
+              "lights, lighting_time 1e30)"),
        quantity("ramp_cells", "2", units::dimensionless(), "cells of front travel over which F rises 0 -> 1", "> 0")}};
   return s;
 }

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 
+#include "core/communicator.hpp"
+#include "processes/detonation/lighting.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
@@ -13,6 +16,9 @@ namespace inchm {
 namespace {
 
 using W = Placement::Where;
+
+/// The lighting time of explosive the front never reaches (cut off by inert material) [us].
+constexpr double kNever = 1e30;
 
 /// The explosive's EOS while it burns: F times the products' pressure, the products' sound
 /// speed (the signal the time step must see once it has burnt).
@@ -49,6 +55,7 @@ class DetonationProcess final : public Process {
     segments_ = b.reals("segments");
     start_ = b.real("time");
     ramp_ = b.real("ramp_cells") * sim.grid.h();
+    around_obstacles_ = b.text("lighting") == "around_obstacles";
     Material& m = sim.materials[material_];
     m.eos = std::make_shared<ProgrammedBurnEos>(m.eos, burn_);
   }
@@ -105,9 +112,32 @@ class DetonationProcess final : public Process {
     const auto& ps = sim.particles;
     lighting_.assign(ps.size(), -1.0);
     burn_.assign(ps.size(), 0.0);
-    for (std::size_t p = 0; p < ps.size(); ++p)  // the material lists may not be built yet
-      if (static_cast<std::size_t>(ps.material[p]) == material_)
-        lighting_[p] = start_ + distance_to_initiation(ps.x[p], ps.y[p], points_, segments_) / speed_;
+    auto explosive = [&](std::size_t p) { return static_cast<std::size_t>(ps.material[p]) == material_; };
+    if (!around_obstacles_) {
+      for (std::size_t p = 0; p < ps.size(); ++p)  // the material lists may not be built yet
+        if (explosive(p)) lighting_[p] = start_ + distance_to_initiation(ps.x[p], ps.y[p], points_, segments_) / speed_;
+    } else {
+      const Grid& g = sim.grid;
+      const LightingGrid lg{g.x_min(), g.y_min(), g.h(), static_cast<std::size_t>(g.cells_x()),
+                            static_cast<std::size_t>(g.cells_y())};
+      // The explosive's cells, from every rank's particles (once, at the start).
+      std::vector<double> cell(lg.nx * lg.ny, 0.0);
+      for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (!explosive(p)) continue;
+        const double fx = (ps.x[p] - lg.x0) / lg.h, fy = (ps.y[p] - lg.y0) / lg.h;
+        if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(lg.nx) && fy < static_cast<double>(lg.ny))) continue;
+        cell[static_cast<std::size_t>(fy) * lg.nx + static_cast<std::size_t>(fx)] = 1.0;
+      }
+      sim.comm().max(std::span<double>(cell));
+      std::vector<unsigned char> flags(cell.size());
+      for (std::size_t k = 0; k < cell.size(); ++k) flags[k] = cell[k] > 0 ? 1 : 0;
+      const std::vector<double> nodes = march_lighting_times(lg, flags, points_, segments_, speed_, start_);
+      for (std::size_t p = 0; p < ps.size(); ++p)
+        if (explosive(p)) {
+          const double t = lighting_time_at(lg, nodes, ps.x[p], ps.y[p], speed_);
+          lighting_[p] = std::isfinite(t) ? t : kNever;
+        }
+    }
     sim.evaluate_material_eos();  // F = 0: the unburnt explosive at zero pressure
   }
 
@@ -137,6 +167,7 @@ class DetonationProcess final : public Process {
   std::vector<double>& burn_;
   std::size_t material_ = 0;
   double speed_ = 1, energy_ = 0, start_ = 0, ramp_ = 1;
+  bool around_obstacles_ = false;
   std::vector<double> points_, segments_;
 };
 

@@ -5,8 +5,10 @@
 /// The front is prescribed, not computed: each particle of the explosive material lights at
 ///     t_L = t0 + d / D,
 /// d the straight-line distance of its initial centre from the nearest initiation point or
-/// segment (Huygens' construction in an explosive the front crosses in straight lines; fronts
-/// around inert obstacles are not built yet), D the detonation speed. Its burn fraction
+/// segment (Huygens' construction in an explosive the front crosses in straight lines), or with
+/// lighting = "around_obstacles" the geodesic distance through the explosive only (the front goes
+/// around inert material: fast marching on the grid, lighting.hpp), D the detonation speed. Its
+/// burn fraction
 ///     F = clamp((t - t_L) D / (ramp_cells h), 0, 1)
 /// rises over ramp_cells cells of the front's travel; its pressure is F times the products' EOS
 /// P(rho, E) (the material's EOS, e.g. JWL or an ideal gas), its sound speed the products'. As F
