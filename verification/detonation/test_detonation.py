@@ -164,3 +164,44 @@ def test_bad_detonation_input_exits_2(set_, says, tmp_path):
     proc = run_inchm(VERIFICATION_DIR / "detonation" / "planar_gamma3.toml", tmp_path / "out", sets=[set_])
     assert proc.returncode == 2, proc.stderr
     assert "detonation" in proc.stderr and says in proc.stderr, proc.stderr
+
+
+# TNT with JWL products (planar_tnt_jwl.toml; Dobratz and Crawford 1985).
+TNT = dict(rho0=1.63, a=3.712, b=0.03231, r1=4.15, r2=0.95, omega=0.30, q=0.07 / 1.63)
+TNT_D = 0.693
+for _n in (100, 200, 400):
+    runs.register(f"detonation_tnt_{_n}", "detonation/planar_tnt_jwl.toml", sets=_sets(_n), threads=1)
+
+
+def test_jwl_cj_state_converges():
+    """TNT (JWL products): the peak pressure and density behind the front tend to the CJ state of
+    the JWL/CJ relations (JwlCj: 21.0 GPa, 2.228 g/cm3 at D_CJ = 6.929 km/s, the handbook's D
+    to 0.01 %) as h -> 0. Measured at 100 / 200 / 400 cells: pressure 11.8 / 7.5 / 4.3 % short
+    (orders 0.65, 0.8), density 4.4 / 2.7 / 1.6 % short; the front (P = P_CJ / 2) 1.4-1.7 cells
+    behind D t (the 2-cell ramp); energy with the release to 3e-15."""
+    from verification.exact.detonation import JwlCj
+    cj = JwlCj(**TNT)
+    print(f"TNT JWL CJ: D {cj.D:.5f} cm/us, P {cj.pressure:.5f} Mbar, rho {cj.density:.4f}, u {cj.velocity:.4f}")
+    ok = [CASE.gate("D_CJ of the JWL data / the scene's D - 1", abs(cj.D / TNT_D - 1), "<=", 1e-3,
+                    "the handbook's D is the JWL's CJ speed (so the burn carries the CJ state)")]
+    p_def, rho_def = [], []
+    for n in (100, 200, 400):
+        run = runs.get(f"detonation_tnt_{n}").check_ok()
+        CASE.run_info(run)
+        s = read_snapshot(snapshot_files(run.out)[-1])
+        x, p = s["position"][:, 0], s["pressure"]
+        p_def.append(1 - p.max() / cj.pressure)
+        rho_def.append(1 - s["density"].max() / cj.density)
+        h = LENGTH / n
+        ok.append(CASE.gate(f"TNT front offset in cells, {n} cells", abs(x[p > 0.5 * cj.pressure].max() - TNT_D * s["time"]) / h,
+                            "<=", 2.0, "the front runs at D (1.4-1.7 cells behind: the ramp)"))
+        assert abs(read_summary(run.out)["energy_error_rel"]) <= 1e-12
+    print("TNT deficits: pressure", ["%.4f" % d for d in p_def], "density", ["%.4f" % d for d in rho_def])
+    CASE.series("tnt_cj_pressure_deficit", [LENGTH / n for n in (100, 200, 400)], p_def, "cell size h",
+                "1 - max P / P_CJ", "convergence", label="TNT (JWL) CJ pressure deficit")
+    for n, a, b in zip((200, 400), p_def, p_def[1:]):
+        ok.append(CASE.gate(f"TNT P_CJ deficit order {n // 2}->{n}", float(np.log2(a / b)), ">=", 0.4,
+                            "converging to the JWL CJ pressure (0.65-0.8 measured)"))
+    ok.append(CASE.gate("TNT P_CJ deficit at 400 cells", p_def[-1], "<=", 0.06, "4.3 % measured"))
+    ok.append(CASE.gate("TNT rho_CJ deficit at 400 cells", rho_def[-1], "<=", 0.03, "1.6 % measured"))
+    assert all(ok), (p_def, rho_def)

@@ -69,3 +69,36 @@ class PlanarDetonation(ExactSolution):
         rho = np.where(ahead, self.rho0, rho)
         e = np.where(ahead, 0.0, p / ((g - 1.0) * rho))
         return self._fields(rho, u, p, e)
+
+
+class JwlCj:
+    """The Chapman-Jouguet state of JWL products (Lee, Hornig and Kury 1968) detonating an
+    explosive at rest (rho0, P = 0, E = 0) with the release q per mass: on the products'
+    Hugoniot E = q + P (v0 - v) / 2 (v = 1 / rho), with P = P_cold(v) + omega E / v,
+
+        P_H(v) = (P_cold(v) + omega q / v) / (1 - omega (v0 - v) / (2 v)),
+
+    the CJ point is where the Rayleigh line P = rho0^2 D^2 (v0 - v) touches it: D_CJ^2 is the
+    least P_H / (rho0^2 (v0 - v)) over v < v0 (found by bounded minimisation), and
+    u_CJ = D_CJ (1 - v / v0)."""
+
+    def __init__(self, rho0, a, b, r1, r2, omega, q):
+        from scipy.optimize import minimize_scalar
+        self.rho0, self.q = rho0, q
+        v0 = 1.0 / rho0
+
+        def cold(v):
+            rel = v / v0
+            return (a * (1 - omega / (r1 * rel)) * np.exp(-r1 * rel)
+                    + b * (1 - omega / (r2 * rel)) * np.exp(-r2 * rel))
+
+        def hugoniot(v):
+            return (cold(v) + omega * q / v) / (1 - omega * (v0 - v) / (2 * v))
+
+        res = minimize_scalar(lambda v: hugoniot(v) / (rho0 ** 2 * (v0 - v)), bounds=(0.3 * v0, 0.999 * v0),
+                              method="bounded", options={"xatol": 1e-12})
+        v = float(res.x)
+        self.D = float(np.sqrt(hugoniot(v) / (rho0 ** 2 * (v0 - v))))
+        self.pressure = float(hugoniot(v))
+        self.density = 1.0 / v
+        self.velocity = self.D * (1 - v / v0)
