@@ -31,7 +31,7 @@ TEST(Detonation, FastMarchingOnAnOpenGridIsTheStraightLineToFirstOrder) {
       const double exact = 0.5 + std::hypot(x - 1, y - 1) / speed;
       worst = std::max(worst, std::abs(lighting_time_at(g, t, x, y, speed) - exact));
     }
-  EXPECT_LT(worst, 0.1);  // ~ h / D log terms; 3.3 us the longest time
+  EXPECT_LT(worst, 0.1);                                             // ~ h / D log terms; 3.3 us the longest time
   EXPECT_NEAR(lighting_time_at(g, t, 1.0, 1.0, speed), 0.5, 1e-12);  // at the source: exact
 }
 

@@ -50,6 +50,7 @@ SCENES = [
     ("bar_rebound", VERIFICATION / "contact/bar_rebound.toml", 100),            # contact of two bodies
     ("elastic_mms", VERIFICATION / "elastic_mms/elastic_mms.toml", 60),         # body force (manufactured)
     ("efp", VALIDATION / "efp/efp_4.0.toml", 25),                               # the EFP with its monitor
+    ("detonation", VERIFICATION / "detonation/planar_gamma3.toml", 300),        # programmed burn, release
 ]
 
 

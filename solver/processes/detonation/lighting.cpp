@@ -38,8 +38,8 @@ std::vector<double> march_lighting_times(const LightingGrid& g, const std::vecto
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t k = node(i, j);
       if (!open[k]) continue;
-      const double d = distance_to_initiation(g.x0 + static_cast<double>(i) * g.h,
-                                              g.y0 + static_cast<double>(j) * g.h, points, segments);
+      const double d = distance_to_initiation(g.x0 + static_cast<double>(i) * g.h, g.y0 + static_cast<double>(j) * g.h,
+                                              points, segments);
       if (d <= 2.0 * g.h) {
         t[k] = start + d / speed;
         heap.emplace(t[k], k);
@@ -85,7 +85,8 @@ double lighting_time_at(const LightingGrid& g, const std::vector<double>& node_t
   const std::size_t nx = g.nx + 1;
   const double fx = std::clamp((x - g.x0) / g.h, 0.0, static_cast<double>(g.nx)),
                fy = std::clamp((y - g.y0) / g.h, 0.0, static_cast<double>(g.ny));
-  const std::size_t i = std::min(static_cast<std::size_t>(fx), g.nx - 1), j = std::min(static_cast<std::size_t>(fy), g.ny - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(fx), g.nx - 1),
+                    j = std::min(static_cast<std::size_t>(fy), g.ny - 1);
   const double sx = fx - static_cast<double>(i), sy = fy - static_cast<double>(j);
   const double t00 = node_times[j * nx + i], t10 = node_times[j * nx + i + 1];
   const double t01 = node_times[(j + 1) * nx + i], t11 = node_times[(j + 1) * nx + i + 1];
