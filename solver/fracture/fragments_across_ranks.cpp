@@ -119,6 +119,9 @@ void find_fragments_across_ranks(const Communicator& comm, const RankFragmentInp
     work.sent[s].clear();
     const double* b = &boxes[4 * s];
     if (s == me || b[0] > b[2]) continue;  // itself, or a rank without particles
+    // A particle's reach lies inside this rank's box: only ranks whose box meets it (the
+    // neighbours) can receive any, so the others cost no pass over the particles.
+    if (box[0] > b[2] || box[2] < b[0] || box[1] > b[3] || box[3] < b[1]) continue;
     for (std::size_t p = 0; p < n_own; ++p) {
       if (group_of(p) < 0) continue;
       const double rx = reach_x(p), ry = reach_y(p);

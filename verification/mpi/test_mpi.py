@@ -15,6 +15,7 @@ only: O(1) at the rank boundary).
 
 from __future__ import annotations
 
+import csv
 import os
 import shutil
 from pathlib import Path
@@ -131,7 +132,6 @@ def test_two_ranks_of_two_threads_agree_with_serial_on_two_threads(label, scene,
 
 def _fragment_rows(out: Path) -> list:
     """fragments.csv's rows: (time, fragment, material, particles, failed, dust) exactly, and the mass."""
-    import csv
     with open(Path(out) / "fragments.csv") as f:
         return [((r["time_us"], r["fragment"], r["material"], r["particles"], r["failed"], r["dust"]),
                  float(r["mass_g"])) for r in csv.DictReader(f)]

@@ -80,7 +80,10 @@ class DetonationProcess final : public Process {
 
   std::vector<std::string> carried() const override { return {"particles.lighting_time", "particles.burn_fraction"}; }
 
-  void seeded(Simulation& sim, const std::vector<std::int32_t>&) const override { light(sim); }
+  void seeded(Simulation& sim, const std::vector<std::int32_t>&) const override {
+    light(sim);
+    sim.evaluate_material_eos();  // F = 0: the unburnt explosive at zero pressure
+  }
 
   void write_fields(const Simulation& sim, SnapshotFields& out) const override {
     const std::size_t n = sim.particles.size();
@@ -103,7 +106,7 @@ class DetonationProcess final : public Process {
           "dump has no datasets 'lighting_time' and 'burn_fraction' ([detonation]; an initial state without "
           "them must be from before the initiation time)");
     }
-    sim.evaluate_material_eos();  // the pressures with the burn fractions read
+    sim.evaluate_material_eos();  // the pressures with the burn fractions read (or F = 0)
   }
 
  private:
@@ -138,7 +141,6 @@ class DetonationProcess final : public Process {
           lighting_[p] = std::isfinite(t) ? t : kNever;
         }
     }
-    sim.evaluate_material_eos();  // F = 0: the unburnt explosive at zero pressure
   }
 
   void burn(Simulation& sim) const {
@@ -146,16 +148,19 @@ class DetonationProcess final : public Process {
     const double t1 = sim.time + sim.dt;
     const auto& explosive = sim.materials[material_].particles;
     double released = 0.0;
+    bool burnt = false;
     for (const auto p : explosive) {
       const auto q = static_cast<std::size_t>(p);
       const double f = std::clamp((t1 - lighting_[q]) * speed_ / ramp_, 0.0, 1.0);
       if (!(f > burn_[q])) continue;
+      burnt = true;
       const double de = energy_ * (f - burn_[q]);
       ps.energy[q] += de;
       released += ps.mass[q] * de;
       burn_[q] = f;
     }
     sim.ledger["detonation_energy"] += released;
+    if (!burnt) return;  // no F or E changed: P^n is the last EOS evaluation's
     // P^n and c^n again with the new F and E: the step's predictor and the stability audit's
     // work (P^n + P^{n+1}) / 2 dV then see the pressure the burn gives (with the old F, the
     // audit read the front's work as heat drawn from nowhere).
