@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <tuple>
 
@@ -356,9 +357,36 @@ void read_settings_blocks(Scene& s, const toml::table& root) {
   s.shape = s.numerics.text("shape") == "linear" ? ShapeKind::Linear : ShapeKind::Gimp;
 }
 
+/// A spherical grid (grid/geometry.hpp): r from r_min to r_max in cells of dr = cell, theta from
+/// theta_min to theta_max in theta_cells; its logical grid is xi = r, eta = R0 theta with
+/// R0 = dr / dtheta (square cells). Kept in x_min .. y_max, the logical extents.
+void resolve_spherical_grid(Scene& s) {
+  constexpr double kDegree = std::numbers::pi / 180.0;
+  s.cell = s.grid.real("cell");
+  const double r_min = s.grid.real("r_min"), r_max = s.grid.real("r_max");
+  if (!s.grid.was_given("r_max")) s.grid.fail("r_max", "is required for a spherical grid");
+  if (!(r_max > r_min)) s.grid.fail("r_max", "must be greater than r_min");
+  const double t0 = s.grid.real("theta_min"), t1 = s.grid.real("theta_max");
+  if (!(t1 > t0)) s.grid.fail("theta_max", "must be greater than theta_min");
+  const long cells = s.grid.integer("theta_cells");
+  if (cells < 1) s.grid.fail("theta_cells", "a spherical grid needs theta_cells >= 1");
+  const double dtheta = (t1 - t0) * kDegree / static_cast<double>(cells);
+  const double r0 = s.cell / dtheta;
+  s.geometry = Geometry(GeometryKind::Spherical, r0);
+  s.x_min = r_min;
+  s.x_max = r_max;
+  s.cells_x = whole_cells(r_max - r_min, s.cell, s.grid, "r_max");
+  s.cells_y = static_cast<int>(cells);
+  s.y_min = r0 * t0 * kDegree;
+  s.y_max = s.y_min + s.cell * s.cells_y;
+}
+
 /// The grid's geometry, extents and cell counts: each extent a whole number of cells, an
 /// axisymmetric grid starting at the axis.
 void resolve_grid(Scene& s) {
+  if (s.grid.text("geometry") == "spherical") return resolve_spherical_grid(s);
+  for (const char* key : {"x_min", "x_max", "y_min", "y_max"})
+    if (!s.grid.was_given(key)) s.grid.fail(key, std::string("is required for a ") + s.grid.text("geometry") + " grid");
   s.geometry = Geometry(s.grid.text("geometry") == "axisymmetric" ? GeometryKind::Axisymmetric : GeometryKind::Planar);
   s.x_min = s.grid.real("x_min");
   s.x_max = s.grid.real("x_max");
@@ -381,7 +409,21 @@ void resolve_boundaries(Scene& s) {
     auto& b = s.sides[static_cast<int>(side)];
     b.kind = boundary_kind(s.boundaries.text(key));
     b.velocity = s.boundaries.real(key + "_velocity");
-    if (b.kind == BoundaryKind::Axis && !(side == Side::YMin && s.geometry.axisymmetric()))
+    if (s.geometry.spherical()) {
+      // theta = 0 and theta = 180 degrees lie on the axis; a side there must be the axis.
+      const double theta = side == Side::YMin ? s.grid.real("theta_min") : s.grid.real("theta_max");
+      const bool on_axis = (side == Side::YMin && theta == 0.0) || (side == Side::YMax && theta == 180.0);
+      if ((side == Side::YMin || side == Side::YMax) && on_axis != (b.kind == BoundaryKind::Axis))
+        s.boundaries.fail(key, on_axis ? "a spherical grid's side at theta = 0 or 180 degrees must be \"axis\""
+                                       : "\"axis\" is only for a spherical grid's side at theta = 0 or 180 degrees");
+      if ((side == Side::XMin || side == Side::XMax) && b.kind == BoundaryKind::Axis)
+        s.boundaries.fail(key, "\"axis\" is only for a spherical grid's side at theta = 0 or 180 degrees");
+      if (b.kind == BoundaryKind::Piston) s.boundaries.fail(key, "a spherical grid has no pistons");
+      if (b.kind == BoundaryKind::Outflow && side != Side::XMax)
+        s.boundaries.fail(key, "a spherical grid's outflow side is x_max (r = r_max) only");
+      if (side == Side::XMin && s.x_min == 0.0 && b.kind != BoundaryKind::Wall && b.kind != BoundaryKind::Symmetry)
+        s.boundaries.fail(key, "a spherical grid from r = 0 needs x_min = \"wall\" or \"symmetry\" at the centre");
+    } else if (b.kind == BoundaryKind::Axis && !(side == Side::YMin && s.geometry.axisymmetric()))
       s.boundaries.fail(key, "\"axis\" is only for y_min of an axisymmetric grid");
     if (b.kind != BoundaryKind::Piston && b.velocity != 0.0)
       s.boundaries.fail(key + "_velocity", "only a piston side takes a velocity");
@@ -389,7 +431,7 @@ void resolve_boundaries(Scene& s) {
     if (b.kind != BoundaryKind::Wall && b.friction != 0.0)
       s.boundaries.fail(key + "_friction", "only a wall side takes a friction coefficient");
   }
-  if (s.geometry.axisymmetric() && s.side(Side::YMin).kind != BoundaryKind::Axis)
+  if (s.geometry.axisymmetric() && !s.geometry.spherical() && s.side(Side::YMin).kind != BoundaryKind::Axis)
     s.boundaries.fail("y_min", "an axisymmetric grid needs y_min = \"axis\"");
 }
 
@@ -649,6 +691,8 @@ Coverage body_coverage(const Scene& s, const BodySetting& body) {
 /// line (wholly outside the grid, or between the particle positions); one partly outside a
 /// side (not a symmetry side or the axis) is a warning with the counts.
 void check_bodies_in_grid(Scene& s) {
+  // A spherical grid's extents are logical (r, R0 theta): seeding says when a body has no particle.
+  if (s.geometry.spherical()) return;
   const std::string grid = box_text(s.x_min, s.x_max, s.y_min, s.y_max);
   for (std::size_t k = 0; k < s.bodies.size(); ++k) {
     const auto& body = s.bodies[k];

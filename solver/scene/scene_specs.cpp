@@ -60,11 +60,23 @@ const BlockSpec& run() {
 const BlockSpec& grid() {
   static const BlockSpec s{
       "grid",
-      "The fixed Eulerian grid. Axisymmetric: x along the axis, y = radius (y_min = 0).",
-      {choice("geometry", "\"planar\"", {"planar", "axisymmetric"}, "planar (unit depth) or axisymmetric (tori)"),
-       quantity("x_min", "", units::length(), "left edge"), quantity("x_max", "", units::length(), "right edge"),
-       quantity("y_min", "", units::length(), "bottom edge"), quantity("y_max", "", units::length(), "top edge"),
-       quantity("cell", "", units::length(), "square cell size h; the extents must be whole multiples of it", "> 0")}};
+      "The fixed Eulerian grid. Axisymmetric: x along the axis, y = radius (y_min = 0). Spherical: an (r, theta) "
+      "grid of the meridian plane (theta from the x axis, the axis of symmetry) given by r_min, r_max, theta_min, "
+      "theta_max and theta_cells, with cell = dr; x_min .. y_max are not used there, and the spherical keys are "
+      "not used by the other geometries.",
+      {choice("geometry", "\"planar\"", {"planar", "axisymmetric", "spherical"},
+              "planar (unit depth), axisymmetric (tori) or spherical (tori on an (r, theta) grid)"),
+       quantity("x_min", "0.0", units::length(), "left edge (planar, axisymmetric: required)"),
+       quantity("x_max", "0.0", units::length(), "right edge (planar, axisymmetric: required)"),
+       quantity("y_min", "0.0", units::length(), "bottom edge (planar, axisymmetric: required)"),
+       quantity("y_max", "0.0", units::length(), "top edge (planar, axisymmetric: required)"),
+       quantity("cell", "", units::length(),
+                "square cell size h (spherical: dr); the extents must be whole multiples of it", "> 0"),
+       quantity("r_min", "0.0", units::length(), "spherical: inner radius", ">= 0"),
+       quantity("r_max", "0.0", units::length(), "spherical: outer radius (required there)"),
+       quantity("theta_min", "0.0", units::dimensionless(), "spherical: first polar angle [degrees]", "[0, 180]"),
+       quantity("theta_max", "180.0", units::dimensionless(), "spherical: last polar angle [degrees]", "[0, 180]"),
+       integer("theta_cells", "0", "spherical: cells over [theta_min, theta_max] (required there)", ">= 0")}};
   return s;
 }
 

@@ -158,6 +158,20 @@ struct ShapeCache {
   std::vector<double> wx, dwx, wy, dwy;        ///< kMaxNodes1d entries per particle; dw in [1/cm]
   std::vector<double> wy_area;                 ///< area-averaged y weights (the hoop term), radial weights only
   bool radial = false;                         ///< wy_area is held (axisymmetric GIMP); else it is wy
+  // Spherical grid only (shape/spherical_weights.hpp), empty otherwise: wx, dwx, wy, dwy hold the
+  // radial and angular weights, hx and hy their hoop weights (int N r dr / Rv, int N cos dEta / Tv),
+  // cos_t and sin_t each particle's direction (the basis of its local components).
+  std::vector<double> hx, hy;
+  std::vector<double> cos_t, sin_t;
+  bool spherical = false;
+  void resize_spherical(std::size_t n) {
+    resize(n, false);
+    spherical = true;
+    hx.resize(n * kMaxNodes1d);
+    hy.resize(n * kMaxNodes1d);
+    cos_t.resize(n);
+    sin_t.resize(n);
+  }
   /// Room for n particles; `with_area`: radial weights, whose area average differs from wy (a
   /// planar scene keeps no copy of wy: 32 bytes a particle).
   void resize(std::size_t n, bool with_area) {

@@ -44,9 +44,11 @@ void restore_particles(Simulation& sim, const DumpReader& dump) {
   const Grid& g = sim.grid;
   const double reach = Grid::kGhost * g.h();
   auto off_grid = [&](std::size_t p) {
-    return !(ps.x[p] >= g.x_min() && ps.x[p] <= g.x_max() && ps.y[p] >= g.y_min() && ps.y[p] <= g.y_max() &&
-             ps.x[p] - ps.half_x[p] >= g.x_min() - reach && ps.x[p] + ps.half_x[p] <= g.x_max() + reach &&
-             ps.y[p] - ps.half_y[p] >= g.y_min() - reach && ps.y[p] + ps.half_y[p] <= g.y_max() + reach);
+    double x = ps.x[p], y = ps.y[p];  // a spherical grid's are logical (r, R0 theta), its domains too
+    if (sim.geometry.spherical()) sim.geometry.logical(ps.x[p], ps.y[p], x, y);
+    return !(x >= g.x_min() && x <= g.x_max() && y >= g.y_min() && y <= g.y_max() &&
+             x - ps.half_x[p] >= g.x_min() - reach && x + ps.half_x[p] <= g.x_max() + reach &&
+             y - ps.half_y[p] >= g.y_min() - reach && y + ps.half_y[p] <= g.y_max() + reach);
   };
   std::size_t off = 0, first = n;
   for (std::size_t p = 0; p < n; ++p)

@@ -20,6 +20,9 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   // One node until the first step places the window (the processes below may add fields).
   if (storage == GridStorage::Window) grid.set_window({0, 0, 0, 0});
   settings.shape = scene.shape;
+  if (geometry.spherical() && settings.shape != ShapeKind::Gimp)
+    throw InputError(SourceLocation{scene.file, 0, 0},
+                     "a spherical grid takes numerics.shape = \"gimp\" (its weights are volume averages)");
   settings.flip = scene.numerics.real("flip");
   settings.flip_in_shocks = scene.numerics.real("flip_in_shocks");
   settings.shock_share = scene.numerics.real("shock_share");
@@ -50,6 +53,15 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   for (const auto& spec : registry) {
     for (const auto& t : spec.ledger_terms) ledger.add(t);
     if (!spec.enabled(scene)) continue;
+    // The spherical grid (M9) runs the core stages and the particle physics (strength,
+    // fracture, the stability audit); the processes that work on node fields or cell volumes
+    // in rectangular terms do not know its local components yet.
+    if (geometry.spherical() && spec.name != "strength" && spec.name != "fracture" && spec.name != "stability_audit" &&
+        spec.name != "volume_audit")
+      throw InputError(SourceLocation{scene.file, 0, 0},
+                       "the scene switches on the process '" + spec.name +
+                           "', which a spherical grid (grid.geometry = \"spherical\") does not support; it runs "
+                           "strength, fracture and the stability and volume audits");
     processes.push_back(spec.make(*this));
     process_names.push_back(spec.name);
   }
@@ -57,6 +69,10 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
 }
 
 void Simulation::spread_over(const Communicator& comm) {
+  if (geometry.spherical() && comm.distributed())
+    throw InputError(SourceLocation{scene_->file, 0, 0},
+                     "a spherical grid (grid.geometry = \"spherical\") runs on one rank: its blocks are not "
+                     "decomposed across ranks yet");
   comm_ = comm;
   grid.set_communicator(comm);
   ledger_summed_ = ledger.values();
@@ -117,10 +133,12 @@ void for_each_seed(const Simulation& sim,
     // Clamped before the cast: a body's extent may lie far outside the grid (a shape of
     // 5e88 cm cast to int was undefined behaviour; found by fuzz_scene).
     auto cell = [](double c, int cells) { return !(c > 0.0) ? 0 : c >= cells ? cells : static_cast<int>(c); };
-    const int i0 = cell(std::floor((box[0] - g.x_min()) / h), g.cells_x());
-    const int i1 = cell(std::ceil((box[1] - g.x_min()) / h), g.cells_x());
-    const int j0 = cell(std::floor((box[2] - g.y_min()) / h), g.cells_y());
-    const int j1 = cell(std::ceil((box[3] - g.y_min()) / h), g.cells_y());
+    // A spherical grid's cells are logical (r, R0 theta): every cell is tried.
+    const bool spherical = sim.geometry.spherical();
+    const int i0 = spherical ? 0 : cell(std::floor((box[0] - g.x_min()) / h), g.cells_x());
+    const int i1 = spherical ? g.cells_x() : cell(std::ceil((box[1] - g.x_min()) / h), g.cells_x());
+    const int j0 = spherical ? 0 : cell(std::floor((box[2] - g.y_min()) / h), g.cells_y());
+    const int j1 = spherical ? g.cells_y() : cell(std::ceil((box[3] - g.y_min()) / h), g.cells_y());
     std::mt19937_64 rng(static_cast<std::uint64_t>(body.seed));
     std::uniform_real_distribution<double> jitter(-body.perturbation * spacing, body.perturbation * spacing);
     auto replaced = [&](double x, double y) {  // by a later body
@@ -140,6 +158,7 @@ void for_each_seed(const Simulation& sim,
               x += jitter(rng);
               y += jitter(rng);
             }
+            if (spherical) sim.geometry.physical(x, y, x, y);  // the lattice point (xi, eta) in the plane
             if (body.region.contains(x, y) && !replaced(x, y)) visit(b, x, y, spacing);
           }
   }
@@ -158,7 +177,14 @@ void seed_particles(Simulation& sim, const std::function<bool(double x, double y
   constexpr std::int64_t kMostIds = std::numeric_limits<std::int32_t>::max();
   for_each_seed(sim, [&](std::size_t b, double x, double y, double spacing) {
     const auto& body = scene.bodies[b];
-    const double volume = spacing * spacing * sim.geometry.volume_weight(y);
+    double volume = 0.0;
+    if (sim.geometry.spherical()) {
+      double xi = 0, eta = 0;
+      sim.geometry.logical(x, y, xi, eta);
+      volume = sim.geometry.spherical_volume(xi, eta, 0.5 * spacing, 0.5 * spacing);
+    } else {
+      volume = spacing * spacing * sim.geometry.volume_weight(y);
+    }
     const double mass = body.density * volume;
     ++seeded[b];
     body_mass[b] += mass;

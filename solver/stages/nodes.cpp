@@ -4,12 +4,21 @@
 #include "sim/simulation.hpp"
 #include "stages/constraints.hpp"
 #include "stages/parallel.hpp"
+#include "stages/spherical.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
 
 namespace inchm {
+namespace {
+
+/// A spherical grid from r = 0: its nodes at r = 0 are one point, the centre, which the wall
+/// (u_r = 0 at every one of them) holds at rest, so their u_theta is held too.
+bool spherical_centre(const Simulation& sim) { return sim.geometry.spherical() && sim.grid.x_min() == 0.0; }
+
+}  // namespace
 
 void node_forces(Simulation& sim) {
+  if (sim.geometry.spherical()) return spherical::node_forces(sim, false);
   auto& ps = sim.particles;
   Grid& g = sim.grid;
   scatter_to_nodes<2>(ps.size(), g, {g.force_x.data(), g.force_y.data()}, sim.scatter_buffer,
@@ -27,6 +36,7 @@ void node_forces(Simulation& sim) {
 void constrained_velocity_at_n(Simulation& sim, std::vector<double>& vx, std::vector<double>& vy) {
   Grid& g = sim.grid;
   const auto cons = constraints(sim);
+  const bool centre = spherical_centre(sim);
   vx.resize(g.node_count());
   vy.resize(g.node_count());
   for_active_nodes(g, [&](std::size_t i) {
@@ -37,6 +47,7 @@ void constrained_velocity_at_n(Simulation& sim, std::vector<double>& vx, std::ve
       if (!c.holds(pos)) continue;
       (c.axis == 0 ? vx : vy)[i] = c.normal_velocity;
     }
+    if (centre && g.i_of(i) <= 0) vy[i] = 0.0;
   });
 }
 
@@ -44,6 +55,7 @@ void advance_nodes(Simulation& sim) {
   Grid& g = sim.grid;
   const double dt = sim.dt;
   const auto cons = constraints(sim);
+  const bool spherical_grid = sim.geometry.spherical(), centre = spherical_centre(sim);
   bool friction = false;
   for (const auto& c : cons) friction = friction || c.friction > 0.0;
   // Boundary impulse: (m_i dv_i - dt f_i) is the reaction impulse of the constraint.
@@ -69,6 +81,11 @@ void advance_nodes(Simulation& sim) {
       dv[c.axis] = 0.0;
       constrained = true;
       held[c.axis] = true;
+    }
+    if (centre && g.i_of(i) <= 0) {  // the centre of a spherical grid: every node there is one point, at rest
+      half[1] = 0.0;
+      dv[1] = 0.0;
+      held[1] = true;
     }
     if (friction && constrained) {
       // Coulomb friction of a wall: the tangential impulse J_t opposes the slip and is at most
@@ -101,8 +118,11 @@ void advance_nodes(Simulation& sim) {
     g.delta_x[i] = dv[0];
     g.delta_y[i] = dv[1];
     if (constrained && g.books(i)) {  // across ranks: each node counted once (grid.hpp)
-      const double jx = m * dv[0] - dt * g.force_x[i];
-      const double jy = m * dv[1] - dt * g.force_y[i];
+      double jx = m * dv[0] - dt * g.force_x[i];
+      double jy = m * dv[1] - dt * g.force_y[i];
+      // a spherical grid's node arrays hold local components: the ledger books Cartesian ones
+      if (spherical_grid)
+        spherical::to_cartesian_at_node(sim, i, m * dv[0] - dt * g.force_x[i], m * dv[1] - dt * g.force_y[i], jx, jy);
       // Energy this node adds beyond the work identity: the kinetic energy the particles gain
       // through it, m (v^n . dv + |dv|^2 / 2), minus the work the particles' stress did on it,
       // dt f . v^{n+1/2}. Zero for a free node by construction; for a fixed wall both are 0.

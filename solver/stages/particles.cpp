@@ -14,6 +14,7 @@
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
 #include "stages/particle_lanes.hpp"
+#include "stages/spherical.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
 
@@ -274,7 +275,9 @@ std::string first_bad_particle(const Simulation& sim) {
 
 void update_particles(Simulation& sim) {
   const ParticleStep s = particle_step(sim);
-  const auto sums = s.alpha != 1.0 ? update_all<true>(s, sim.particles) : update_all<false>(s, sim.particles);
+  const auto sums = sim.geometry.spherical() ? spherical::update_particles(sim)
+                    : s.alpha != 1.0         ? update_all<true>(s, sim.particles)
+                                             : update_all<false>(s, sim.particles);
   sim.ledger["transfer_mismatch"] += sums[0];
   sim.ledger["smoothing_dissipation"] += sums[1];
   if (!s.smoothing_to_internal) sim.ledger["smoothing_to_ledger"] += sums[1];
@@ -297,6 +300,7 @@ void remove_outflow(Simulation& sim) {
   double& out_py = sim.ledger["outflow_momentum_y"];
   double& out_energy = sim.ledger["outflow_energy"];
   auto outside = [&](std::size_t p) {
+    if (sim.geometry.spherical()) return open[1] && std::hypot(ps.x[p], ps.y[p]) > g.x_max();  // r > r_max
     return (open[0] && ps.x[p] < g.x_min()) || (open[1] && ps.x[p] > g.x_max()) || (open[2] && ps.y[p] < g.y_min()) ||
            (open[3] && ps.y[p] > g.y_max());
   };
@@ -354,10 +358,21 @@ void choose_time_step(Simulation& sim) {
   const auto& s = sim.settings;
   const std::size_t n = ps.size();
   double fastest = 0.0, fastest_rate = 0.0;
+  if (sim.geometry.spherical()) {
+    // Cells of dr x r dtheta: each particle's crossing rate of its own cell's smaller side, taken
+    // as the signal speed over h of a square grid (dt = cfl h / fastest below).
 #pragma omp parallel for schedule(static) reduction(max : fastest, fastest_rate)
-  for (std::size_t p = 0; p < n; ++p) {
-    fastest = std::max(fastest, signal_speed(ps, p, s, h));
-    fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
+    for (std::size_t p = 0; p < n; ++p) {
+      const double size = spherical::cell_size(sim, p);
+      fastest = std::max(fastest, signal_speed(ps, p, s, size) * (h / size));
+      fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(max : fastest, fastest_rate)
+    for (std::size_t p = 0; p < n; ++p) {
+      fastest = std::max(fastest, signal_speed(ps, p, s, h));
+      fastest_rate = std::max(fastest_rate, std::abs(ps.div_n[p]));
+    }
   }
   fastest = sim.comm().max(fastest), fastest_rate = sim.comm().max(fastest_rate);  // every rank: one dt
   // Solids add the longitudinal elastic wave's limit as a stage of their own (strength_time_step).

@@ -5,6 +5,7 @@
 
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
+#include "stages/spherical.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
 
@@ -14,6 +15,7 @@ namespace {
 /// Divergence of the node velocity field (vx, vy) at particle p, with the hoop term.
 inline double divergence_at(const Simulation& sim, std::size_t p, const std::vector<double>& vx,
                             const std::vector<double>& vy) {
+  if (sim.geometry.spherical()) return spherical::divergence_at(sim, p, vx, vy);
   double div = 0.0, vy_p = 0.0;
   for_each_node_hoop(sim.grid, sim.shape, p, [&](std::size_t i, double, double dx, double dy, double sa) {
     div += vx[i] * dx + vy[i] * dy;

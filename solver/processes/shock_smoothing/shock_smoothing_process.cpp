@@ -91,7 +91,8 @@ ProcessSpec shock_smoothing_process() {
           {},
           [](const scene::Scene& s) {
             // Only for a scene with a fluid the smoothings act on; a solid scene runs without the stages.
-            return scene::has_fluid(s) && (velocity_on(s) || state_on(s)) &&
+            // A spherical grid runs without them too (their node smoothing is in rectangular terms).
+            return !s.geometry.spherical() && scene::has_fluid(s) && (velocity_on(s) || state_on(s)) &&
                    (s.viscosity.real("linear") > 0.0 || s.viscosity.real("quadratic") > 0.0);
           },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ShockSmoothingProcess>(sim); }};

@@ -146,7 +146,10 @@ ProcessSpec particle_splitting_process() {
           "numerics.split_volume > 0: fluid particles grown past that many cells split into four",
           {{"split_particles", "1", "particles split into four (near-vacuum continuity; each adds three)", Budget::None,
             0, true, "particle_splitting"}},
-          [](const scene::Scene& s) { return s.numerics.real("split_volume") > 0.0 && scene::has_fluid(s); },
+          [](const scene::Scene& s) {
+            // Not on a spherical grid (its children are placed in rectangular terms).
+            return !s.geometry.spherical() && s.numerics.real("split_volume") > 0.0 && scene::has_fluid(s);
+          },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ParticleSplittingProcess>(sim); }};
 }
 

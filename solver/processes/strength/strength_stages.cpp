@@ -9,6 +9,7 @@
 #include "particles/consecutive_runs.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
+#include "stages/spherical.hpp"
 #include "stages/stencil.hpp"
 #include "strength/deviator.hpp"
 #include "strength/deviator_lanes.hpp"
@@ -20,6 +21,7 @@ namespace {
 /// divergence in the work term (same weights and gradients at x^n; hoop rate h_p sum S_ip vy_i).
 inline VelocityGradient gradient_at(const Simulation& sim, std::size_t p, const std::vector<double>& vx,
                                     const std::vector<double>& vy) {
+  if (sim.geometry.spherical()) return spherical::gradient_at(sim, p, vx, vy);
   VelocityGradient l;
   double vy_p = 0.0;
   // The hoop rate uses the area-averaged weights, as the divergence and the hoop force do.
@@ -166,6 +168,7 @@ void predict_deviator(Simulation& sim) { deviator_star(sim, true); }
 void deviator_at_n(Simulation& sim) { deviator_star(sim, false); }
 
 void node_forces_with_deviator(Simulation& sim) {
+  if (sim.geometry.spherical()) return spherical::node_forces(sim, true);
   auto& ps = sim.particles;
   Grid& g = sim.grid;
   // sigma = -(P + q) I + S, f_i = -sum_p V_p (sigma_p . grad S_ip + h_p sigma_tt,p S_ip e_y):
@@ -213,9 +216,22 @@ double strength_signal_speed(const Simulation& sim) {
   const auto& st = sim.settings;
   const double h = sim.grid.h();
   double fastest = 0.0;
+  const bool spherical_grid = sim.geometry.spherical();
   for (const auto& m : sim.materials) {
     if (!m.strength) continue;
     const double nu = m.strength->longitudinal_viscosity();
+    if (spherical_grid) {  // each particle's own cell size (stages/particles.cpp, choose_time_step)
+      for (const auto q : m.particles) {
+        const auto p = static_cast<std::size_t>(q);
+        const double size = spherical::cell_size(sim, p), rho = ps.density[p], cs = ps.sound_speed[p];
+        const double longitudinal = std::sqrt(cs * cs + (4.0 / 3.0) * std::max(ps.shear_modulus[p], 0.0) / rho);
+        const double speed = std::sqrt(ps.u[p] * ps.u[p] + ps.w[p] * ps.w[p]);
+        const double compress = ps.div_n[p] < 0.0 ? -ps.div_n[p] : 0.0;
+        const double viscous = 2.0 * (st.c_linear * cs + st.c_quadratic * size * compress) + 2.0 * nu / (rho * size);
+        fastest = std::max(fastest, (longitudinal + speed + viscous) * (h / size));
+      }
+      continue;
+    }
     const auto& idx = m.particles;
     const std::size_t n = idx.size(), chunks = (n + kChunk - 1) / kChunk;
     // The largest speed is the same number however the particles are grouped (std::max's rule

@@ -94,8 +94,11 @@ class VolumeAuditProcess final : public Process {
     const auto& ps = sim.particles;
     const int nx = g.cells_x(), ny = g.cells_y();
     const double h = g.h();
+    const Geometry& geo = sim.geometry;
     auto cell_of = [&](std::size_t p, int& i, int& j) {
-      const double fi = std::floor((ps.x[p] - g.x_min()) / h), fj = std::floor((ps.y[p] - g.y_min()) / h);
+      double x = ps.x[p], y = ps.y[p];
+      if (geo.spherical()) geo.logical(ps.x[p], ps.y[p], x, y);  // the logical cell (r, R0 theta)
+      const double fi = std::floor((x - g.x_min()) / h), fj = std::floor((y - g.y_min()) / h);
       if (!(fi >= 0.0 && fi < nx && fj >= 0.0 && fj < ny)) return false;  // outside (leaving through an outflow)
       i = static_cast<int>(fi), j = static_cast<int>(fj);
       return true;
@@ -136,7 +139,9 @@ class VolumeAuditProcess final : public Process {
         for (int di = -1; di <= 1 && inside; ++di)
           for (int dj = -1; dj <= 1 && inside; ++dj) inside = filled(i + di, j + dj);
         if (!inside) continue;
-        const double cell_volume = h * h * sim.geometry.volume_weight(g.y_min() + (j + 0.5) * h);
+        const double cell_volume = geo.spherical() ? geo.spherical_volume(g.x_min() + (i + 0.5) * h,
+                                                                          g.y_min() + (j + 0.5) * h, 0.5 * h, 0.5 * h)
+                                                   : h * h * geo.volume_weight(g.y_min() + (j + 0.5) * h);
         const double fill = volume_[at(i, j)] / cell_volume;
         interior_.push_back(fill);
         if (fill > worst_fill_) worst_fill_ = fill, worst_i_ = i, worst_j_ = j;

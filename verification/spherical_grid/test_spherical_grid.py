@@ -1,0 +1,183 @@
+"""The spherical (r, theta) grid (M9, issue 20): the patch test, spherical symmetry, Noh's
+problem against the exact solution and the axisymmetric rectangular grid, the Verney
+collapse of a spherical shell against its energy balance, conservation. See README.md.
+
+Measured (2026-12-24, the first spherical grid, 2 threads):
+- uniform pressure at rest in a shell over theta 0..180: |v| <= 1.0e-14 cm/us, pressure
+  within 4e-14 after 42 steps;
+- spherical Riemann problem in that shell: the angular spread of every ring's radius,
+  pressure and velocity 3e-15 / 1.1e-13 / 1.3e-13 (relative), |u_theta| / |u_r| 4.7e-14;
+- Noh, spherical grid (14 400 particles): shock +5.34 cells, plateau -53.5 %, the angular
+  spread of the shock over 8 sectors 0.0 cells (rectangular axisymmetric grid, 57 600
+  particles: +5.25 cells, -50.5 %, 0.085 cells); ring spread 1.8e-10 (radius);
+- Verney sphere (final inner radius 1.500 cm by the energy balance): spherical grid 1.4970
+  (-0.20 %), angular spread of the inner radius 1.4e-8 cm; rectangular 1.4961 (-0.26 %),
+  spread 2.7e-3 cm (0.05 cells);
+- energy to 2e-15 on every run; axial momentum: 7e-5 of its scale on the Verney shell, 4 %
+  on Noh (the rotating basis conserves it to O(dtheta^2) per transfer, and Noh stops all of
+  its inflow at the centre);
+- Sedov on the spherical grid fails (xfail below).
+"""
+
+import numpy as np
+import pytest
+
+from verification import runs
+from verification.exact.noh import Noh
+from verification.exact.verney import VerneySphere
+from verification.inchm_io import last_snapshot, read_summary
+from verification.noh import measure
+from verification.spherical_grid import verney_sphere
+from verification.vv import record
+
+pytestmark = pytest.mark.quick
+CASE = record.case("spherical_grid")
+
+runs.register("spherical_grid_rest", "spherical_grid/rest_shell.toml", threads=2)
+runs.register("spherical_grid_riemann", "spherical_grid/riemann_shell.toml", threads=2)
+runs.register("spherical_grid_noh", "spherical_grid/noh_spherical_grid.toml", threads=2)
+runs.register("spherical_grid_sedov", "spherical_grid/sedov_spherical_grid.toml", threads=2)
+# the rectangular axisymmetric grid's spherical Noh (verification/noh registers the same run)
+runs.register("noh_spherical", "noh/noh_spherical.toml")
+
+NOH_CELL = 0.01
+
+
+def _polar(snap):
+    x, y = np.asarray(snap["position"]).T
+    u, w = np.asarray(snap["velocity"]).T
+    r = np.hypot(x, y)
+    return r, np.arctan2(y, x), (u * x + w * y) / r, (-u * y + w * x) / r
+
+
+def ring_spread(snap, columns: int, theta_max: float):
+    """Relative spread over the angle of radius, pressure and u_r, ring by ring.
+
+    The particles were seeded on a lattice of the logical grid, `columns` to the range
+    [0, theta_max]; a spherically symmetric run keeps every particle on its ray. Each ray's
+    particles are sorted by radius, and the k-th of every ray are one ring: (max - min) over
+    the ring, the largest over the rings, over the field's largest magnitude."""
+    r, theta, ur, ut = _polar(snap)
+    ray = np.minimum((theta / (theta_max / columns)).astype(int), columns - 1)
+    members = [np.where(ray == c)[0] for c in range(columns)]
+    members = [m[np.argsort(r[m])] for m in members]
+    n = min(len(m) for m in members)
+    assert n == max(len(m) for m in members), "rays of unequal length: not the seeded lattice"
+    out = {}
+    for name, field in (("radius", r), ("pressure", np.asarray(snap["pressure"])), ("u_r", ur)):
+        rings = np.array([field[m[:n]] for m in members])
+        out[name] = float((rings.max(0) - rings.min(0)).max() / np.abs(field).max())
+    out["u_theta_over_u_r"] = float(np.abs(ut).max() / max(np.abs(ur).max(), 1e-300))
+    return out
+
+
+def _conservation(name, out, momentum_tol=None):
+    s = read_summary(out)
+    ok = [CASE.gate(f"{name}: energy error", abs(s["energy_error_rel"]), "<=", 1e-12,
+                    "total energy + ledger, relative (the work identity)"),
+          CASE.gate(f"{name}: mass error", abs(s["mass_error_rel"]), "<=", 0.0, "mass exact")]
+    rel = s["momentum_error"] / s["momentum_scale"]
+    CASE.metric(f"{name}_momentum_error", rel, doc="axial momentum error over its scale")
+    if momentum_tol is not None:
+        ok.append(CASE.gate(f"{name}: axial momentum error", rel, "<=", momentum_tol,
+                            "over the momentum scale (the rotating basis: O(dtheta^2) a transfer)"))
+    return ok
+
+
+def test_uniform_pressure_stays_at_rest():
+    run = runs.get("spherical_grid_rest").check_ok()
+    snap = last_snapshot(run.out)
+    speed = float(np.max(np.hypot(*np.asarray(snap["velocity"]).T)))
+    p = np.asarray(snap["pressure"])
+    ok = [CASE.gate("rest: largest speed [cm/us]", speed, "<=", 1e-12,
+                    "uniform pressure, shell over theta 0..180: exact force balance (sound speed 1.18)",
+                    headline=True),
+          CASE.gate("rest: pressure spread", float(p.max() - p.min()) / float(p.mean()), "<=", 1e-12,
+                    "relative")]
+    assert all(ok + _conservation("rest", run.out, momentum_tol=1e-12))
+
+
+def test_spherical_riemann_problem_keeps_symmetry():
+    run = runs.get("spherical_grid_riemann").check_ok()
+    snap = last_snapshot(run.out)
+    spread = ring_spread(snap, 80, np.pi)
+    ok = [CASE.gate(f"riemann: ring spread of {k}", v, "<=", 1e-11, "relative, over theta 0..180")
+          for k, v in spread.items()]
+    assert all(ok + _conservation("riemann", run.out, momentum_tol=1e-12))
+
+
+def _noh(name):
+    run = runs.get(name).check_ok()
+    snap = last_snapshot(run.out)
+    exact = Noh(geometry="spherical", gamma=5.0 / 3.0, rho0=1.0, u0=1.0)
+    m = measure.implosion(snap, exact, "spherical", NOH_CELL)
+    m["wall_seconds"] = read_summary(run.out)["wall_seconds"]
+    m["particles"] = read_summary(run.out)["particles"]
+    return run, snap, m
+
+
+def test_noh_on_the_spherical_grid():
+    run, snap, m = _noh("spherical_grid_noh")
+    _, _, rect = _noh("noh_spherical")
+    for label, mm in (("spherical grid", m), ("rectangular grid", rect)):
+        key = label.split()[0]
+        CASE.metric(f"noh_{key}_shock_cells", mm["shock_error_cells"], doc=f"{label}: shock radius error [cells]",
+                    rtol=0.05)
+        CASE.metric(f"noh_{key}_plateau_rel", mm["plateau_rel"], doc=f"{label}: plateau density error", rtol=0.05)
+        CASE.metric(f"noh_{key}_spread_cells", mm["spread_cells"], doc=f"{label}: shock radius spread, 8 sectors")
+        CASE.metric(f"noh_{key}_l1_density", mm["l1_density"], doc=f"{label}: L1 density r < 2 r_s")
+        CASE.metric(f"noh_{key}_wall_seconds", mm["wall_seconds"], unit="s", doc=f"{label}: solver wall seconds")
+        CASE.metric(f"noh_{key}_particles", mm["particles"], doc=f"{label}: particles")
+    CASE.series("noh_work_precision", [m["wall_seconds"], rect["wall_seconds"]],
+                [m["l1_density"], rect["l1_density"]], "solver wall seconds", "L1 density (r < 2 r_s)",
+                "work_precision", fit=False, label="spherical grid, rectangular grid")
+    spread = ring_spread(snap, 60, 0.5 * np.pi)
+    ok = [CASE.gate("noh: shock spread over 8 sectors [cells]", m["spread_cells"], "<=", 1e-3,
+                    "spherical grid (rectangular axisymmetric: 0.085)", headline=True),
+          CASE.gate("noh: ring spread of the radius", spread["radius"], "<=", 1e-8,
+                    "relative; measured 1.8e-10 (round-off grown over 1218 steps)"),
+          CASE.gate("noh: shock radius error [cells]", abs(m["shock_error_cells"]), "<=", 7.0,
+                    "the rectangular grid's bound (measured there +5.25)"),
+          CASE.gate("noh: plateau density error", abs(m["plateau_rel"]), "<=", 0.58,
+                    "the rectangular grid's bound (measured there -50.5 %)")]
+    assert all(ok + _conservation("noh", run.out))
+
+
+@pytest.mark.xfail(strict=True, reason="the spherical grid's Sedov centre: symmetry lost from round-off, "
+                   "a particle crosses the axis (exit 3); README.md")
+def test_sedov_on_the_spherical_grid_runs():
+    runs.get("spherical_grid_sedov").check_ok()
+
+
+VERNEY = VerneySphere(rho=7.85, yield_stress=0.007, inner_radius=verney_sphere.R_IN,
+                      outer_radius=verney_sphere.R_OUT, inner_velocity=verney_sphere.V_IN)
+_verney = {}
+
+
+def _collapse(tmp_path_factory, geometry):
+    if geometry not in _verney:
+        _verney[geometry] = verney_sphere.run(tmp_path_factory.mktemp(f"verney_sphere_{geometry}"), geometry,
+                                              threads=2)
+    return _verney[geometry]
+
+
+@pytest.mark.parametrize("geometry", ["spherical", "axisymmetric"])
+def test_verney_sphere_collapse(tmp_path_factory, geometry):
+    out, radii = _collapse(tmp_path_factory, geometry)
+    r_exact = VERNEY.final_inner_radius()
+    t_min, sectors = min(radii, key=lambda tr: tr[1].mean())
+    r_min = float(sectors.mean())
+    spread = float(sectors.max() - sectors.min())
+    s = read_summary(out)
+    CASE.metric(f"verney_{geometry}_r_min", r_min, unit="cm", rtol=1e-6, doc=f"{geometry} grid: smallest inner radius")
+    CASE.metric(f"verney_{geometry}_spread", spread, unit="cm", doc=f"{geometry} grid: its spread over 8 sectors")
+    CASE.metric(f"verney_{geometry}_wall_seconds", s["wall_seconds"], unit="s")
+    ok = [CASE.gate(f"verney {geometry}: |r_min / r_exact - 1|", abs(r_min / r_exact - 1.0), "<=", 0.03,
+                    "rigid-plastic energy balance, r_exact 1.500 cm (elastic energy neglected)")]
+    if geometry == "spherical":
+        ok.append(CASE.gate("verney spherical: inner radius spread over 8 sectors [cm]", spread, "<=", 1e-6,
+                            "the rectangular grid's: 2.7e-3 cm"))
+    t, r = zip(*[(tt, rr.mean()) for tt, rr in radii])
+    CASE.profile(f"verney_{geometry}_inner_radius", t, r, np.full(len(t), r_exact), "time [us]",
+                 "inner radius [cm] (exact: final)")
+    assert all(ok + _conservation(f"verney {geometry}", out, momentum_tol=1e-5 if geometry == "spherical" else 1e-12))
