@@ -6,6 +6,7 @@
 #include "processes/contact/contact_process.hpp"
 #include "processes/detonation/detonation_process.hpp"
 #include "processes/fracture/fracture_process.hpp"
+#include "processes/mixed_cells/mixed_cells_process.hpp"
 #include "processes/process.hpp"
 #include "processes/reprojection/reprojection_process.hpp"
 #include "processes/separation/separation_process.hpp"
@@ -21,7 +22,7 @@ const ProcessRegistry& process_registry() {
   static const ProcessRegistry registry{
       body_force_process(),         contact_process(),      reprojection_process(),    strength_process(),
       fracture_process(),           separation_process(),   shock_smoothing_process(), stability_audit_process(),
-      particle_splitting_process(), volume_audit_process(), detonation_process(),
+      particle_splitting_process(), volume_audit_process(), detonation_process(),      mixed_cells_process(),
   };
   return registry;
 }

@@ -304,15 +304,15 @@ toml::table parse_scene_text(const std::string& text, const std::string& file,
 
 /// Every top-level key must name a block.
 void reject_unknown_blocks(const toml::table& root, const std::string& file) {
-  const std::vector<std::string> known{"run",     "grid",      "numerics",  "viscosity",  "boundaries",
-                                       "output",  "materials", "bodies",    "body_force", "monitors",
-                                       "contact", "events",    "detonation"};
+  const std::vector<std::string> known{"run",     "grid",      "numerics",   "viscosity",  "boundaries",
+                                       "output",  "materials", "bodies",     "body_force", "monitors",
+                                       "contact", "events",    "detonation", "mixed_cells"};
   for (const auto& [key, node] : root) {
     if (std::find(known.begin(), known.end(), std::string(key.str())) == known.end())
       throw InputError(where_of(node, file),
                        "unknown block '" + std::string(key.str()) +
                            "' (expected run, grid, numerics, viscosity, boundaries, output, materials, "
-                           "bodies, body_force, monitors, contact, events, detonation)");
+                           "bodies, body_force, monitors, contact, events, detonation, mixed_cells)");
   }
 }
 
@@ -536,6 +536,19 @@ void read_detonation(Scene& s, const toml::table& root) {
     b.fail("points", "give the initiation: points (x, y pairs) or segments (x0, y0, x1, y1 each)");
 }
 
+/// The optional [mixed_cells]: the concentration method (M10); one velocity field only.
+void read_mixed_cells(Scene& s, const toml::table& root) {
+  const toml::node* mn = root.get("mixed_cells");
+  if (!mn) return;
+  if (!mn->is_table()) throw InputError(where_of(*mn, s.file), "'mixed_cells' must be a table [mixed_cells]");
+  s.mixed_cells = read_block(*mn->as_table(), specs::mixed_cells(), s.file, "mixed_cells");
+  if (s.mixed_cells->text("method") != "none" && s.contact)
+    s.mixed_cells->fail("method",
+                        "the concentration method needs one shared velocity field; [contact] gives every body its own "
+                        "(mixed cells of one field are where the bodies share nodes: remove [contact] or set method = "
+                        "\"none\")");
+}
+
 void read_contact(Scene& s, const toml::table& root) {
   const toml::node* ct = root.get("contact");
   if (!ct) return;
@@ -728,6 +741,7 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   read_body_force(s, root);
   read_contact(s, root);
   read_detonation(s, root);
+  read_mixed_cells(s, root);
   check_node_memory(s);
   read_monitors(s, root);
   read_events(s, root);
@@ -746,6 +760,7 @@ std::string Scene::effective_toml() const {
     os << "\n[" << b->path() << "]\n" << b->to_toml();
   if (!body_force_type.empty()) os << "\n[body_force]\n" << body_force.to_toml();
   if (contact) os << "\n[contact]\n" << contact->to_toml();
+  if (mixed_cells) os << "\n[mixed_cells]\n" << mixed_cells->to_toml();
   for (const auto& m : monitor_blocks) os << "\n[[monitors]]\n" << m.to_toml();
   for (const auto& e : event_blocks) os << "\n[[events]]\n" << e.to_toml();
   for (std::size_t k = 0; k < material_blocks.size(); ++k) {
@@ -798,6 +813,8 @@ std::string scene_reference_markdown() {
   os << block_reference_markdown(specs::contact());
   os << "\n## Detonation\n\nOptional `[detonation]` block (absent: no explosive burns).\n\n";
   os << block_reference_markdown(specs::detonation());
+  os << "\n## Mixed cells\n\nOptional `[mixed_cells]` block (absent: method \"none\").\n\n";
+  os << block_reference_markdown(specs::mixed_cells());
   os << "\n## Events\n\nOptional `[[events]]` tables: what the run does at given times or steps.\n\n";
   os << block_reference_markdown(specs::event());
   return os.str();

@@ -84,6 +84,7 @@ struct Scene {
   std::vector<Block> event_blocks;    ///< [[events]]: the interrupt table (sim/events.hpp)
   std::optional<Block> contact;       ///< [contact]: one velocity field per body (M6); absent: one shared field
   std::optional<Block> detonation;    ///< [detonation]: a programmed burn of one explosive material (M17)
+  std::optional<Block> mixed_cells;   ///< [mixed_cells]: the concentration method in mixed cells (M10); absent: off
   std::vector<std::string> overrides;
   /// What was read but probably not meant (bare numbers in dimensional keys, bodies partly
   /// outside the grid): file ones by line, then the --set ones. The command line prints them on

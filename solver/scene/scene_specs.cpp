@@ -333,6 +333,24 @@ const BlockSpec& contact() {
   return s;
 }
 
+const BlockSpec& mixed_cells() {
+  static const BlockSpec s{
+      "mixed_cells",
+      "Mixed cells by the concentration method (M10, our reading of Bakhrakh & Spiridonov 1999; "
+      "docs/mixed_cells.md): in a grid cell whose particle centres belong to two or more materials, the cell's "
+      "volume change is shared among the materials so that their pressure increments are equal (the stiffer "
+      "material is compressed less), and the cell pushes its nodes with one effective pressure. Definitions: "
+      "solver/processes/mixed_cells/.",
+      {choice("method", "\"none\"", {"none", "concentrations"},
+              "none: every particle takes the divergence interpolated at its centre (the scheme without the "
+              "option); concentrations: the equal-pressure-increment closure in mixed cells"),
+       quantity("min_fraction", "0.01", units::dimensionless(),
+                "volume concentration below which a material in a cell is left out of the closure (its particles "
+                "keep their own divergence and stress)",
+                "(0, 0.5)")}};
+  return s;
+}
+
 }  // namespace inchm::scene::specs
 
 namespace inchm::scene::specs {

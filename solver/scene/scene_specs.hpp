@@ -21,6 +21,7 @@ const BlockSpec& gravity();
 const BlockSpec& manufactured_wave();
 const BlockSpec& contact();
 const BlockSpec& detonation();
+const BlockSpec& mixed_cells();
 const BlockSpec& event();
 
 }  // namespace inchm::scene::specs
