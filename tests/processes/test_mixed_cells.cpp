@@ -158,8 +158,7 @@ TEST(MixedCellsPlan, TheOptionAddsItsStagesAndNoneAddsNothing) {
   const auto on = testing::scene_from_text(box_with_option("planar"));
   Simulation sim_on(on);
   const auto n_on = names(sim_on);
-  for (const char* s :
-       {"mixed_cells_at_n", "mixed_cells_pressure", "mixed_cells_rate", "mixed_cells_update", "mixed_cells_time_step"})
+  for (const char* s : {"mixed_cells_at_n", "mixed_cells_pressure", "mixed_cells_rate", "mixed_cells_update"})
     EXPECT_NE(std::find(n_on.begin(), n_on.end(), s), n_on.end()) << s;
   // The order the energy identity needs.
   auto at = [&](const char* s) { return std::find(n_on.begin(), n_on.end(), s) - n_on.begin(); };

@@ -72,11 +72,6 @@ class MixedCellsProcess final : public Process {
     std::vector<std::string> half_reads{"mixed_cells.cell", "particles.volume", "particles.stress_half",
                                         centred ? "particles.rho_work" : "particles.density",
                                         centred ? "particles.sound_speed_half" : "particles.sound_speed"};
-    Stage limit{"mixed_cells_time_step",
-                "mixed cells: dt |D_k| <= numerics.max_volume_change for the rates the closure gave",
-                [this](Simulation& s) { limit_time_step(s); },
-                {{"dt_stable", "mixed_cells.rate"}, {"dt_stable"}, {}}};
-    limit.limits_time_step = true;
     return {
         {{"mixed_cells_at_n",
           "mixed cells (concentrations) at n: div_n := D_k^n = D^n K_mix / K_k, q from it, P^n + q",
@@ -103,8 +98,7 @@ class MixedCellsProcess final : public Process {
             "particles.energy", "particles.volume", "particles.position", "particles.stress_half"},
            {"particles.energy", "particles.volume", "particles.density", "particles.domain", "particles.stress_half"},
            {}}},
-         {W::After, {"update_particles"}}},
-        {std::move(limit), {W::After, {"choose_time_step"}}}};
+         {W::After, {"update_particles"}}}};
   }
 
  private:
@@ -317,17 +311,6 @@ class MixedCellsProcess final : public Process {
     });
     sim.ledger["energy_floor_added"] += floors[0];
     sim.ledger["energy_floor_count"] += floors[1];
-  }
-
-  /// Stage mixed_cells_time_step: the next dt keeps dt |D_k| <= max_volume_change.
-  void limit_time_step(Simulation& sim) const {
-    const std::size_t n = std::min(rate_.size(), ratio_.size());
-    double fastest = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : fastest)
-    for (std::size_t p = 0; p < n; ++p)
-      if (ratio_[p] > 0.0 && !std::isnan(rate_[p])) fastest = std::max(fastest, std::abs(rate_[p]));
-    fastest = sim.comm().max(fastest);
-    if (fastest > 0.0) sim.dt_stable = std::min(sim.dt_stable, sim.settings.max_volume_change / fastest);
   }
 
   const scene::Block& block_;

@@ -18,8 +18,10 @@
 ///   mixed_cells_pressure  before node_forces: the closure at n+1/2, stress_half := P_eff;
 ///   mixed_cells_rate      before update_particles: D^{n+1/2} per cell, D_k per particle;
 ///   mixed_cells_update    after update_particles: E, V, rho and the domain with D_k and each
-///                         particle's own P + q;
-///   mixed_cells_time_step after choose_time_step: dt |D_k| <= numerics.max_volume_change.
+///                         particle's own P + q.
+/// The time step sees the rates through div_n (choose_time_step's dt |div_n| bound), which holds
+/// D_k^n in the mixed cells; a restart reads div_n from its dump, so it takes the uninterrupted
+/// run's dt.
 /// The cell sums are node-indexed (cell (i, j) at node (i, j)) and completed over the ranks of
 /// a distributed run by the halo sums of every other scatter (stages/parallel.hpp).
 /// Citation: S. M. Bakhrakh, V. F. Spiridonov, VANT ser. Mat. modelirovanie fiz. protsessov,
