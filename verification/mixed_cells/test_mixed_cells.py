@@ -277,3 +277,65 @@ def test_restart_continues_bit_for_bit(tmp_path):
     assert a["time"] == b["time"] == 1.5
     for f in ("position", "velocity", "density", "specific_internal_energy", "pressure", "volume"):
         assert np.array_equal(a[f], b[f]), f
+
+
+# A 2D case with many mixed cells and a large stiffness contrast, but no exact solution: the cylinder
+# test of verification/detonation (TNT products, JWL, driving a copper tube; axisymmetric), the
+# wall's radial velocity at the stations of test_cylinder.py, with and without the option, at
+# 0.05 cm (quick) and 0.025 cm (full). Measured (2026-12-24) at x = 4 / 5 / 6 / 7 cm [km/s]:
+#   0.05 cm  none 1.2440 1.2370 1.2000 1.1339   concentrations 1.2524 1.2447 1.2061 1.1387
+#   0.025 cm none 1.2506 1.2451 1.2105 1.1458   concentrations 1.2542 1.2488 1.2138 1.1485
+# With the option the coarse grid's answer moves toward the fine grid's: the change under
+# refinement falls from 0.53 / 0.65 / 0.87 / 1.05 % to 0.14 / 0.33 / 0.64 / 0.86 %.
+CYLINDER = "detonation/cylinder_copper.toml"
+CYLINDER_RUNS = {("none", "quick"): ("detonation_cylinder", []),
+                 ("concentrations", "quick"): ("mixed_cylinder_on", ["mixed_cells.method=concentrations"]),
+                 ("none", "full"): ("mixed_cylinder_fine_off", ['grid.cell="0.025 cm"']),
+                 ("concentrations", "full"): ("mixed_cylinder_fine_on",
+                                              ['grid.cell="0.025 cm"', "mixed_cells.method=concentrations"])}
+for (_m, _tier), (_name_, _sets) in CYLINDER_RUNS.items():
+    runs.register(_name_, CYLINDER, sets=_sets, threads=1 if _tier == "quick" else 2, tier=_tier)
+
+
+def _cylinder(method, tier):
+    from verification.detonation.test_cylinder import _stations
+    run = runs.get(CYLINDER_RUNS[(method, tier)][0]).check_ok()
+    CASE.run_info(run)
+    summary = read_summary(run.out)
+    assert abs(summary["energy_error_rel"]) <= 1e-12
+    return {x: w for x, (w, _, _) in _stations(run).items()}, summary
+
+
+def test_cylinder_wall_with_and_without():
+    """The option in the cylinder test: energy with the release to 1e-12, the option acting
+    (>= 50 mixed cells a step: the wall's inner surface), and the wall velocities recorded."""
+    from verification.detonation.test_cylinder import GURNEY_KM_S
+    off, _ = _cylinder("none", "quick")
+    on, summary = _cylinder("concentrations", "quick")
+    for x in off:
+        CASE.metric(f"cylinder_wall_{x:g}cm_on", on[x], "km/s", rtol=1e-6, doc=f"wall velocity at x = {x} cm, option on")
+        CASE.metric(f"cylinder_wall_{x:g}cm_on_minus_off", on[x] - off[x], "km/s", doc="with - without the option")
+    print("cylinder wall [km/s] off", off, "on", on)
+    ok = [CASE.gate("cylinder on: mixed cells per step", summary["ledger"]["mixed_cell_steps"] / summary["steps"], ">=",
+                    50.0, "the products against the copper"),
+          CASE.gate("cylinder on: wall velocity / Gurney (plausibility)", on[4.0] / GURNEY_KM_S, ">=", 0.75,
+                    "as test_cylinder.py")]
+    assert all(ok)
+
+
+@pytest.mark.full
+def test_cylinder_grid_dependence_is_smaller_with_the_option():
+    """0.05 -> 0.025 cm: the wall velocity changes less with the option at every station
+    (measured 0.14-0.86 % against 0.53-1.05 % without)."""
+    ok = []
+    for method in METHODS:
+        coarse, _ = _cylinder(method, "quick")
+        fine, _ = _cylinder(method, "full")
+        for x in coarse:
+            CASE.metric(f"cylinder_{method}_{x:g}cm_refinement_change", fine[x] / coarse[x] - 1, doc="0.05 -> 0.025 cm")
+    for x in (4.0, 5.0, 6.0, 7.0):
+        c_off, f_off = _cylinder("none", "quick")[0][x], _cylinder("none", "full")[0][x]
+        c_on, f_on = _cylinder("concentrations", "quick")[0][x], _cylinder("concentrations", "full")[0][x]
+        ok.append(CASE.gate(f"cylinder x = {x} cm: |change under refinement| on / off", abs(f_on - c_on) / abs(f_off - c_off),
+                            "<", 1.0, "the option's coarse answer nearer the fine one"))
+    assert all(ok)

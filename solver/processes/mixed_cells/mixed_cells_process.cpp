@@ -13,7 +13,7 @@
 // those of a particle that took D_k, and dE = -sigma dV / m holds per particle as in the core.
 //
 // Fallbacks (counted in the ledger's mixed_cell_fallbacks): a cell where one material has no
-// stiffness (K_k <= 0), or where dt |D_k| would exceed numerics.max_volume_change, keeps the
+// stiffness (K_k <= 0), or where dt |D_k| would exceed run.max_volume_change, keeps the
 // core update for that step (each particle its own div_p; in the second case it has pushed the
 // nodes with P_eff and did its work with P_eff: energy conserved, the per-particle EOS
 // consistency of that one step lost).
@@ -337,7 +337,7 @@ ProcessSpec mixed_cells_process() {
             Budget::None, 0, true, "mixed_cells"},
            {"mixed_cell_fallbacks", "1",
             "mixed cells summed over the steps that kept the core update (a material without stiffness, or dt |D_k| "
-            "beyond numerics.max_volume_change)",
+            "beyond run.max_volume_change)",
             Budget::None, 0, true, "mixed_cells"}},
           [](const scene::Scene& s) { return s.mixed_cells && s.mixed_cells->text("method") == "concentrations"; },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<MixedCellsProcess>(sim); }};
