@@ -49,8 +49,7 @@ TEST(SphericalWeights, AngularHoopWeightIsTheCosineAverage) {
     auto hat = [&](double t) { return std::max(0.0, 1.0 - std::abs(t / h - node)); };
     EXPECT_NEAR(w.w[k], midpoint(eta - b, eta + b, [&](double t) { return hat(t) * s(t); }) / tv, 1e-9);
     // the hoop weight comes from the end-point identity; here it is integrated directly
-    EXPECT_NEAR(w.hoop[k], midpoint(eta - b, eta + b, [&](double t) { return hat(t) * std::cos(t / r0); }) / tv,
-                1e-8);
+    EXPECT_NEAR(w.hoop[k], midpoint(eta - b, eta + b, [&](double t) { return hat(t) * std::cos(t / r0); }) / tv, 1e-8);
     sum += w.w[k];
   }
   EXPECT_NEAR(sum, 1.0, 1e-15);
@@ -87,9 +86,8 @@ TEST(SphericalWeights, DomainVolumeIsTheExactVolumeOfRevolution) {
   const Geometry geo(GeometryKind::Spherical, 2.0);
   const double xi = 1.5, eta = 1.1, a = 0.05, b = 0.04;
   const double t0 = (eta - b) / 2.0, t1 = (eta + b) / 2.0;
-  const double exact =
-      2.0 * std::numbers::pi * ((xi + a) * (xi + a) * (xi + a) - (xi - a) * (xi - a) * (xi - a)) / 3.0 *
-      (std::cos(t0) - std::cos(t1));
+  const double exact = 2.0 * std::numbers::pi * ((xi + a) * (xi + a) * (xi + a) - (xi - a) * (xi - a) * (xi - a)) /
+                       3.0 * (std::cos(t0) - std::cos(t1));
   EXPECT_NEAR(geo.spherical_volume(xi, eta, a, b), exact, 1e-14 * exact);
   double x = 0, y = 0, xi2 = 0, eta2 = 0;
   geo.physical(xi, eta, x, y);

@@ -247,3 +247,33 @@ def test_project_scene_checks_without_warnings(scene):
     proc = _check(REPO / scene)
     assert proc.returncode == 0, proc.stderr
     assert "warning:" not in proc.stderr, proc.stderr
+
+
+SPHERICAL = VERIFICATION / "spherical_grid" / "noh_spherical_grid.toml"
+
+
+@pytest.mark.parametrize("set_value,message", [
+    ("grid.theta_cells=0", "key 'grid.theta_cells': a spherical grid needs theta_cells >= 1"),
+    ("grid.theta_max=0", "key 'grid.theta_max': must be greater than theta_min"),
+    ("grid.r_min=2cm", "key 'grid.r_max': must be greater than r_min"),
+    ("boundaries.y_min=symmetry", "key 'boundaries.y_min': a spherical grid's side at theta = 0 or 180 degrees must"),
+    ("boundaries.x_min=axis", "key 'boundaries.x_min': \"axis\" is only for a spherical grid's side"),
+    ("boundaries.x_min=outflow", "key 'boundaries.x_min': a spherical grid's outflow side is x_max"),
+    ("numerics.shape=linear", "a spherical grid takes numerics.shape = \"gimp\""),
+])
+def test_spherical_grid_bad_input(set_value, message):
+    """The spherical grid's own checks (solver/scene/scene.cpp, sim/simulation.cpp): exit 2."""
+    cmd = [str(solver_binary()), "run", str(SPHERICAL), "--set", set_value, "--set", "run.max_steps=1",
+           "--out", "/dev/null/never"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    assert message in proc.stderr, proc.stderr
+
+
+def test_spherical_grid_refuses_a_process(tmp_path):
+    """A process the spherical grid does not support (here mixed cells) is bad input, named."""
+    scene = tmp_path / "mixed.toml"
+    scene.write_text(SPHERICAL.read_text() + '\n[mixed_cells]\nmethod = "concentrations"\n')
+    proc = run_inchm(scene, tmp_path / "out", timeout=60)
+    assert proc.returncode == BAD_INPUT, proc.stderr
+    assert "the process 'mixed_cells', which a spherical grid" in proc.stderr
