@@ -287,6 +287,12 @@ std::array<double, 5> update_particles(Simulation& sim) {
     ps.density[p] = m / volume;
     ps.x[p] += dt * vx;
     ps.y[p] += dt * vy;
+    if (ps.y[p] < 0.0) {
+      // Across the axis: the same ring of the body of revolution seen from the other side. The
+      // particle's image (y, w) -> (-y, -w) keeps its axial momentum and its energy.
+      ps.y[p] = -ps.y[p];
+      ps.w[p] = -ps.w[p];
+    }
     // domain: the angular width with its own rate, the radial one from the volume
     double xi = 0, eta = 0;
     geo.logical(ps.x[p], ps.y[p], xi, eta);

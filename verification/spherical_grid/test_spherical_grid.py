@@ -16,7 +16,7 @@ Measured (2026-12-24, the first spherical grid, 2 threads):
 - energy to 2e-15 on every run; axial momentum: 7e-5 of its scale on the Verney shell, 4 %
   on Noh (the rotating basis conserves it to O(dtheta^2) per transfer, and Noh stops all of
   its inflow at the centre);
-- Sedov on the spherical grid fails (xfail below).
+- Sedov on the spherical grid loses its symmetry at the centre (xfail below).
 """
 
 import numpy as np
@@ -36,7 +36,9 @@ CASE = record.case("spherical_grid")
 runs.register("spherical_grid_rest", "spherical_grid/rest_shell.toml", threads=2)
 runs.register("spherical_grid_riemann", "spherical_grid/riemann_shell.toml", threads=2)
 runs.register("spherical_grid_noh", "spherical_grid/noh_spherical_grid.toml", threads=2)
-runs.register("spherical_grid_sedov", "spherical_grid/sedov_spherical_grid.toml", threads=2)
+# Sedov's first 2000 steps (t ~ 0.004 us): the symmetry is lost by then (xfail below)
+runs.register("spherical_grid_sedov", "spherical_grid/sedov_spherical_grid.toml",
+              sets=["run.max_steps=2000", "output.times=[]"], threads=2)
 # the rectangular axisymmetric grid's spherical Noh (verification/noh registers the same run)
 runs.register("noh_spherical", "noh/noh_spherical.toml")
 
@@ -143,10 +145,14 @@ def test_noh_on_the_spherical_grid():
     assert all(ok + _conservation("noh", run.out))
 
 
-@pytest.mark.xfail(strict=True, reason="the spherical grid's Sedov centre: symmetry lost from round-off, "
-                   "a particle crosses the axis (exit 3); README.md")
-def test_sedov_on_the_spherical_grid_runs():
-    runs.get("spherical_grid_sedov").check_ok()
+@pytest.mark.xfail(strict=True, reason="the spherical grid's Sedov centre loses the symmetry from round-off "
+                   "within ~1000 steps (measured |u_theta| / |u_r| 0.70 at step 2000); README.md")
+def test_sedov_on_the_spherical_grid_keeps_symmetry():
+    run = runs.get("spherical_grid_sedov").check_ok()
+    _, _, ur, ut = _polar(last_snapshot(run.out))
+    ratio = float(np.abs(ut).max() / np.abs(ur).max())
+    CASE.metric("sedov_u_theta_over_u_r_2000_steps", ratio, doc="largest |u_theta| / largest |u_r| at step 2000")
+    assert ratio <= 1e-8
 
 
 VERNEY = VerneySphere(rho=7.85, yield_stress=0.007, inner_radius=verney_sphere.R_IN,
