@@ -9,7 +9,7 @@ Measured (2026-12-24, the first spherical grid, 2 threads):
   pressure and velocity 3e-15 / 1.1e-13 / 1.3e-13 (relative), |u_theta| / |u_r| 4.7e-14;
 - Noh, spherical grid (14 400 particles): shock +5.34 cells, plateau -53.5 %, the angular
   spread of the shock over 8 sectors 0.0 cells (rectangular axisymmetric grid, 57 600
-  particles: +5.25 cells, -50.5 %, 0.085 cells); ring spread 1.8e-10 (radius);
+  particles: +5.23 cells, -49.6 %, 0.085 cells); ring spread 1.8e-10 (radius);
 - Verney sphere (final inner radius 1.500 cm by the energy balance): spherical grid 1.4970
   (-0.20 %), angular spread of the inner radius 1.4e-8 cm; rectangular 1.4961 (-0.26 %),
   spread 2.7e-3 cm (0.05 cells);
@@ -139,9 +139,9 @@ def test_noh_on_the_spherical_grid():
           CASE.gate("noh: ring spread of the radius", spread["radius"], "<=", 1e-8,
                     "relative; measured 1.8e-10 (round-off grown over 1218 steps)"),
           CASE.gate("noh: shock radius error [cells]", abs(m["shock_error_cells"]), "<=", 7.0,
-                    "the rectangular grid's bound (measured there +5.25)"),
+                    "the rectangular grid's bound (measured there +5.23)"),
           CASE.gate("noh: plateau density error", abs(m["plateau_rel"]), "<=", 0.58,
-                    "the rectangular grid's bound (measured there -50.5 %)")]
+                    "the rectangular grid's bound (measured there -49.6 %)")]
     assert all(ok + _conservation("noh", run.out))
 
 
