@@ -257,6 +257,16 @@ def test_a_bad_particle_in_one_block_is_bad_input_on_every_rank(tmp_path):
     assert r.stderr.count(message) == 1, r.stderr
 
 
+def test_a_spherical_grid_on_two_ranks_is_bad_input_said_once(tmp_path):
+    """The spherical grid (M9) runs on one rank: on two, every rank stops with exit 2 before
+    writing anything, and the error is said once."""
+    scene = VERIFICATION / "spherical_grid/noh_spherical_grid.toml"
+    r = cr.run_mpi(scene, tmp_path / "out", 2, 1, ["run.max_steps=5"])
+    assert r.returncode == 2, r.stderr[-3000:]
+    assert r.stderr.count("a spherical grid (grid.geometry = \"spherical\") runs on one rank") == 1, r.stderr
+    assert not (tmp_path / "out" / "summary.json").exists()
+
+
 def test_the_ranks_write_one_snapshot_whose_checksum_guards_it(tmp_path):
     """With parallel HDF5 every rank writes its rows of one file (format version 3, a checksum
     combined over the ranks): the file reads back verified, in id order, and a value changed in
