@@ -118,11 +118,10 @@ void advance_nodes(Simulation& sim) {
     g.delta_x[i] = dv[0];
     g.delta_y[i] = dv[1];
     if (constrained && g.books(i)) {  // across ranks: each node counted once (grid.hpp)
-      double jx = m * dv[0] - dt * g.force_x[i];
-      double jy = m * dv[1] - dt * g.force_y[i];
+      const double j0 = m * dv[0] - dt * g.force_x[i], j1 = m * dv[1] - dt * g.force_y[i];
+      double jx = j0, jy = j1;
       // a spherical grid's node arrays hold local components: the ledger books Cartesian ones
-      if (spherical_grid)
-        spherical::to_cartesian_at_node(sim, i, m * dv[0] - dt * g.force_x[i], m * dv[1] - dt * g.force_y[i], jx, jy);
+      if (spherical_grid) spherical::to_cartesian_at_node(sim, i, j0, j1, jx, jy);
       // Energy this node adds beyond the work identity: the kinetic energy the particles gain
       // through it, m (v^n . dv + |dv|^2 / 2), minus the work the particles' stress did on it,
       // dt f . v^{n+1/2}. Zero for a free node by construction; for a fixed wall both are 0.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "core/fail_together.hpp"
 #include "shape/spherical_weights.hpp"
@@ -50,22 +49,26 @@ struct LocalGradient {
   double eta_rate = 0;
 };
 
+/// `at_node(i, S)` is called at every stencil node on the same walk (the particle update's
+/// gathers ride along instead of walking the stencil a second time).
+template <class AtNode>
 inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const std::vector<double>& vr,
-                                    const std::vector<double>& vt) {
+                                    const std::vector<double>& vt, AtNode&& at_node) {
   LocalGradient l;
   double hr_ur = 0, hr_ut = 0;
   if (central(sim, p)) {
-    const ShapeWeights c = weights_of(sim.shape, p);
-    const double* hr = &sim.shape.hx[p * kMaxNodes1d];
-    detail::walk<Walk::Exact>(sim.grid, c, [&](std::size_t i, int a, int b) {
-      l.rr += c.dwx[a] * c.wy[b] * vr[i];
-      hr_ur += hr[a] * c.wy[b] * vr[i];
-    });
+    for_each_node_spherical(sim.grid, sim.shape, sim.geometry.logical_radius(), p,
+                            [&](std::size_t i, double s, double gr, double, double hr, double) {
+                              at_node(i, s);
+                              l.rr += gr * vr[i];
+                              hr_ur += hr * vr[i];
+                            });
     l.tt = l.pp = hr_ur;
     return l;
   }
   for_each_node_spherical(sim.grid, sim.shape, sim.geometry.logical_radius(), p,
-                          [&](std::size_t i, double, double gr, double gt, double hr, double ht) {
+                          [&](std::size_t i, double s, double gr, double gt, double hr, double ht) {
+                            at_node(i, s);
                             l.rr += gr * vr[i];
                             l.rt += gt * vr[i];
                             l.tr += gr * vt[i];
@@ -78,6 +81,11 @@ inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const 
   l.tt = l.eta_rate + hr_ur;
   l.pp += hr_ur;
   return l;
+}
+
+inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const std::vector<double>& vr,
+                                    const std::vector<double>& vt) {
+  return local_gradient(sim, p, vr, vt, [](std::size_t, double) {});
 }
 
 /// Local components (r, theta) of the Cartesian vector (x, y) at direction (c, s), and back.
@@ -241,7 +249,7 @@ std::array<double, 5> update_particles(Simulation& sim) {
   const auto sums = parallel_sums<5>(n, [&](std::size_t p, std::array<double, 5>& acc) {
     // gathers in the nodes' local components
     double vr = 0, vt = 0, dvr = 0, dvt = 0, dv2 = 0, nr = 0, nt = 0;
-    for_each_node(g, sc, p, [&](std::size_t i, double s, double, double) {
+    const LocalGradient l = local_gradient(sim, p, g.half_x, g.half_y, [&](std::size_t i, double s) {
       vr += s * g.half_x[i];
       vt += s * g.half_y[i];
       dvr += s * g.delta_x[i];
@@ -252,7 +260,6 @@ std::array<double, 5> update_particles(Simulation& sim) {
         nt += s * g.velocity_y[i];
       }
     });
-    const LocalGradient l = local_gradient(sim, p, g.half_x, g.half_y);
     const double div = l.rr + l.tt + l.pp;
     const double c = sc.cos_t[p], s = sc.sin_t[p];
     double vx = 0, vy = 0, dvx = 0, dvy = 0;
