@@ -17,6 +17,7 @@
 /// stages/spherical.cpp does the weights (volume element r^2 sin(theta)), the transfers and the
 /// forces with the basis rotation. docs/scheme.md, "Spherical grids".
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -61,6 +62,20 @@ class Geometry {
     xi = std::hypot(x, y);
     eta = logical_radius_ * std::atan2(y, x);
   }
+  /// Spherical grid: int sin(theta) dtheta over the logical angular range eta -+ b, its parts
+  /// outside 0 <= theta <= pi left out. Inside, 2 sin(theta) sin(beta): one factor sin(theta) for
+  /// every domain of a ring, so that the particles of a symmetric ring see the same radial
+  /// solution (stages/spherical.cpp, radial_half_width) and split together.
+  double angular_measure(double eta, double b) const {
+    const double theta = eta / logical_radius_, beta = b / logical_radius_;
+    // a domain seeded against the axis (eta = b) touches it within round-off: not clipped
+    const double touch = 1e-12 * beta;
+    if (theta - beta >= -touch && theta + beta <= std::numbers::pi + touch)
+      return 2.0 * std::sin(theta) * std::sin(beta);
+    const double t0 = std::max(theta - beta, 0.0), t1 = std::min(theta + beta, std::numbers::pi);
+    return t1 > t0 ? 2.0 * std::sin(0.5 * (t0 + t1)) * std::sin(0.5 * (t1 - t0)) : 0.0;
+  }
+
   /// Spherical grid: the volume of revolution of the logical rectangle of centre (xi, eta) and
   /// half-widths (a, b), 2 pi int r^2 dr int sin(theta) dtheta, its parts below r = 0 and outside
   /// 0 <= theta <= pi left out [cm^3].

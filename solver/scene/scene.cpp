@@ -700,9 +700,9 @@ Coverage body_coverage(const Scene& s, const BodySetting& body) {
   return c;
 }
 
-/// A spherical grid does not run particle splitting and the shock smoothings (they work in
-/// rectangular terms; their enabled() rules leave them out there): a fluid scene that would run
-/// them is told so, at the key that would have switched them on.
+/// A spherical grid does not run the state smoothing M7 (its domain reshape is in rectangular
+/// terms; the process leaves it out there): a viscous fluid scene that would run it is told so,
+/// at the key that would have switched it on.
 void warn_spherical_leaves_out(Scene& s) {
   if (!s.geometry.spherical() || !has_fluid(s)) return;
   const bool viscous = s.viscosity.real("linear") > 0.0 || s.viscosity.real("quadratic") > 0.0;
@@ -710,11 +710,9 @@ void warn_spherical_leaves_out(Scene& s) {
     s.warnings.push_back({s.numerics.where(key), std::string("numerics.") + key + ": " + what +
                                                      " does not run on a spherical grid (left out)"});
   };
-  if (s.numerics.real("split_volume") > 0.0) tell("split_volume", "particle splitting");
   if (!viscous) return;
-  for (const char* key : {"noise_smoothing", "state_smoothing", "front_energy_smoothing"})
-    if (s.numerics.real(key) > 0.0) tell(key, "the shock smoothing");
-  if (s.numerics.real("flip_in_shocks") < 1.0) tell("flip_in_shocks", "the shock smoothing");
+  for (const char* key : {"state_smoothing", "front_energy_smoothing"})
+    if (s.numerics.real(key) > 0.0) tell(key, "the state smoothing (M7)");
 }
 
 /// Every body must put particles on the grid: one with none is an error at its [[bodies]]

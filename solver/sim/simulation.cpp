@@ -11,6 +11,17 @@
 #include "stages/stages.hpp"
 
 namespace inchm {
+namespace {
+
+/// The processes that run on a spherical grid (M9).
+bool runs_on_spherical_grid(const std::string& process) {
+  for (const char* name :
+       {"strength", "fracture", "particle_splitting", "shock_smoothing", "stability_audit", "volume_audit"})
+    if (process == name) return true;
+  return false;
+}
+
+}  // namespace
 
 Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registry, GridStorage storage)
     : geometry(scene.geometry),
@@ -53,15 +64,15 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
   for (const auto& spec : registry) {
     for (const auto& t : spec.ledger_terms) ledger.add(t);
     if (!spec.enabled(scene)) continue;
-    // The spherical grid (M9) runs the core stages and the particle physics (strength,
-    // fracture, the stability audit); the processes that work on node fields or cell volumes
-    // in rectangular terms do not know its local components yet.
-    if (geometry.spherical() && spec.name != "strength" && spec.name != "fracture" && spec.name != "stability_audit" &&
-        spec.name != "volume_audit")
+    // The spherical grid (M9) runs the core stages, the particle physics (strength, fracture,
+    // the stability audit) and the processes that know its logical coordinates (splitting, the
+    // volume audit); those that work on node fields or cell volumes in rectangular terms do not
+    // know its local components yet.
+    if (geometry.spherical() && !runs_on_spherical_grid(spec.name))
       throw InputError(SourceLocation{scene.file, 0, 0},
                        "the scene switches on the process '" + spec.name +
                            "', which a spherical grid (grid.geometry = \"spherical\") does not support; it runs "
-                           "strength, fracture and the stability and volume audits");
+                           "strength, fracture, particle splitting and the stability and volume audits");
     processes.push_back(spec.make(*this));
     process_names.push_back(spec.name);
   }

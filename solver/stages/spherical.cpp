@@ -103,10 +103,10 @@ inline void to_cartesian(double c, double s, double r, double t, double& x, doub
 /// that tile a ring keep tiling it (the exact angular balance, shape/spherical_weights.hpp).
 /// Solves ((xi + a)^3 - (xi - a)^3) / 3 = 2 a xi^2 + 2 a^3 / 3 = R by Newton from the stretched a.
 inline double radial_half_width(const Geometry& geo, double xi, double eta, double a, double b, double volume) {
-  const double r0 = geo.logical_radius();
-  // the angular integral without the clip at the axis: the same factor sin(theta) for every
-  // ring, so the solution is the same on every ring of a symmetric flow
-  const double angular = 2.0 * std::sin(eta / r0) * std::sin(b / r0);
+  // the same factor sin(theta) for every domain of a ring (Geometry::angular_measure), clipped
+  // only where the domain reaches past the axis (a particle that drifted next to it: without
+  // the clip its measure 2 sin(theta) sin(beta) tends to 0 and the radial width runs away)
+  const double angular = geo.angular_measure(eta, b);
   const double target = volume / (2.0 * std::numbers::pi * angular);
   for (int k = 0; k < 4; ++k) {
     const double f = 2.0 * a * xi * xi + 2.0 * a * a * a / 3.0 - target;
@@ -114,6 +114,35 @@ inline double radial_half_width(const Geometry& geo, double xi, double eta, doub
     a -= f / df;
   }
   return a;
+}
+
+/// A side theta = const that is a symmetry plane (a cone, or the plane theta = 90 degrees):
+/// a particle that steps across it is its mirror image on the other side, reflected back.
+struct MirrorSide {
+  double c = 1, s = 0;  ///< the side's direction (cos, sin of its angle)
+  double beyond = 1;    ///< +1: past theta_max (c y - s x > 0); -1: before theta_min
+  void reflect(double& x, double& y, double& u, double& w) const {
+    const double along = c * x + s * y, speed = c * u + s * w;
+    x = 2.0 * along * c - x, y = 2.0 * along * s - y;
+    u = 2.0 * speed * c - u, w = 2.0 * speed * s - w;
+  }
+};
+
+/// The spherical grid's symmetry sides in theta (the axis at 0 or 180 degrees has its own
+/// mirror, y -> -y, in update_particles).
+inline std::vector<MirrorSide> symmetry_sides(const Simulation& sim) {
+  std::vector<MirrorSide> out;
+  const double r0 = sim.geometry.logical_radius();
+  const auto side = [&](scene::Side which) { return sim.boundaries[static_cast<int>(which)].kind; };
+  if (side(scene::Side::YMin) == scene::BoundaryKind::Symmetry) {
+    const double theta = sim.grid.y_min() / r0;
+    out.push_back({std::cos(theta), std::sin(theta), -1.0});
+  }
+  if (side(scene::Side::YMax) == scene::BoundaryKind::Symmetry) {
+    const double theta = sim.grid.y_max() / r0;
+    out.push_back({std::cos(theta), std::sin(theta), 1.0});
+  }
+  return out;
 }
 
 }  // namespace
@@ -246,6 +275,7 @@ std::array<double, 5> update_particles(Simulation& sim) {
   const double dt = sim.dt, alpha = st.flip;
   const bool mismatch_to_internal = !st.reprojected_half_step;
   const std::size_t n = ps.size();
+  const std::vector<MirrorSide> mirrors = symmetry_sides(sim);
   const auto sums = parallel_sums<5>(n, [&](std::size_t p, std::array<double, 5>& acc) {
     // gathers in the nodes' local components
     double vr = 0, vt = 0, dvr = 0, dvt = 0, dv2 = 0, nr = 0, nt = 0;
@@ -294,6 +324,18 @@ std::array<double, 5> update_particles(Simulation& sim) {
     ps.density[p] = m / volume;
     ps.x[p] += dt * vx;
     ps.y[p] += dt * vy;
+    const double along = c * ps.x[p] + s * ps.y[p];
+    if (along < 0.0) {
+      // Past the centre, a wall (its nodes at rest): a particle next to it whose domain reaches
+      // the next ring moves with that ring's velocity and can step over r = 0 (Sedov's hot core,
+      // with particle speeds near 2c). It is reflected back at the plane through the centre
+      // normal to its ray, its radial velocity reversed: its kinetic energy kept.
+      ps.x[p] -= 2.0 * along * c, ps.y[p] -= 2.0 * along * s;
+      const double radial = c * ps.u[p] + s * ps.w[p];
+      ps.u[p] -= 2.0 * radial * c, ps.w[p] -= 2.0 * radial * s;
+    }
+    for (const MirrorSide& m : mirrors)
+      if (m.beyond * (m.c * ps.y[p] - m.s * ps.x[p]) > 0.0) m.reflect(ps.x[p], ps.y[p], ps.u[p], ps.w[p]);
     if (ps.y[p] < 0.0) {
       // Across the axis: the same ring of the body of revolution seen from the other side. The
       // particle's image (y, w) -> (-y, -w) keeps its axial momentum and its energy.

@@ -16,6 +16,7 @@ Measured (2026-12-24, the first spherical grid, 2 threads):
 - energy to 2e-15 on every run; axial momentum: 7e-5 of its scale on the Verney shell, 4 %
   on Noh (the rotating basis conserves it to O(dtheta^2) per transfer, and Noh stops all of
   its inflow at the centre);
+- particle splitting on it (Sedov, 300 steps): 520 splits, whole rings, |u_theta| / |u_r| 2.2e-14;
 - Sedov on the spherical grid loses its symmetry at the centre (xfail below).
 """
 
@@ -25,7 +26,7 @@ import pytest
 from verification import runs
 from verification.exact.noh import Noh
 from verification.exact.verney import VerneySphere
-from verification.inchm_io import last_snapshot, read_summary
+from verification.inchm_io import last_snapshot, mass_bound, read_summary
 from verification.noh import measure
 from verification.spherical_grid import verney_sphere
 from verification.vv import record
@@ -39,6 +40,10 @@ runs.register("spherical_grid_noh", "spherical_grid/noh_spherical_grid.toml", th
 # Sedov's first 2000 steps (t ~ 0.004 us): the symmetry is lost by then (xfail below)
 runs.register("spherical_grid_sedov", "spherical_grid/sedov_spherical_grid.toml",
               sets=["run.max_steps=2000", "output.times=[]"], threads=2)
+# Sedov's first 300 steps with particle splitting alone (no velocity smoothing): the core's
+# particles split along r, ring by ring (test_splitting_keeps_the_rings below)
+runs.register("spherical_grid_sedov_split", "spherical_grid/sedov_spherical_grid.toml",
+              sets=["run.max_steps=300", "output.times=[]", "numerics.noise_smoothing=0"], threads=2)
 # the rectangular axisymmetric grid's spherical Noh (verification/noh registers the same run)
 runs.register("noh_spherical", "noh/noh_spherical.toml")
 
@@ -77,7 +82,8 @@ def _conservation(name, out, momentum_tol=None):
     s = read_summary(out)
     ok = [CASE.gate(f"{name}: energy error", abs(s["energy_error_rel"]), "<=", 1e-12,
                     "total energy + ledger, relative (the work identity)"),
-          CASE.gate(f"{name}: mass error", abs(s["mass_error_rel"]), "<=", 0.0, "mass exact")]
+          CASE.gate(f"{name}: mass error", abs(s["mass_error_rel"]), "<=", mass_bound(s),
+                    "mass exact; once particles split, the sum's last bits: (n - 1) eps")]
     rel = s["momentum_error"] / s["momentum_scale"]
     CASE.metric(f"{name}_momentum_error", rel, doc="axial momentum error over its scale")
     if momentum_tol is not None:
@@ -145,8 +151,32 @@ def test_noh_on_the_spherical_grid():
     assert all(ok + _conservation("noh", run.out))
 
 
-@pytest.mark.xfail(strict=True, reason="the spherical grid's Sedov centre loses the symmetry from round-off "
-                   "within ~1000 steps (measured |u_theta| / |u_r| 0.70 at step 2000); README.md")
+def test_splitting_keeps_the_rings():
+    """Particle splitting on the spherical grid (processes/splitting): a particle wider than a
+    cell along r splits in two along r, in logical coordinates, its children on its ray with its
+    local velocity. The decision uses one factor sin(theta) for a whole ring, so the 40
+    particles of a ring split in the same step. Measured (Sedov, 300 steps, 2 threads): 520
+    splits (13 rings), |u_theta| / |u_r| 2.2e-14, energy 2e-16."""
+    run = runs.get("spherical_grid_sedov_split").check_ok()
+    snap = last_snapshot(run.out)
+    s = read_summary(run.out)
+    splits = s["ledger"]["split_particles"]
+    _, _, ur, ut = _polar(snap)
+    ratio = float(np.abs(ut).max() / np.abs(ur).max())
+    CASE.metric("sedov_split_300_steps_splits", splits, doc="particles split in Sedov's first 300 steps")
+    ok = [CASE.gate("splitting: particles split in 300 steps", splits, ">=", 40, "at least one ring"),
+          CASE.gate("splitting: splits not a whole number of rings (40 particles)", splits % 40, "<=", 0,
+                    "a ring splits together"),
+          CASE.gate("splitting: |u_theta| / |u_r| after 300 steps", ratio, "<=", 1e-11,
+                    "measured 2.2e-14 (round-off)"),
+          CASE.gate("splitting: particles added beyond the splits", abs(s["particles"] - 8000 - splits), "<=", 0,
+                    "each split along r adds one particle to the 8000 seeded")]
+    assert all(ok + _conservation("sedov split", run.out))
+
+
+@pytest.mark.xfail(strict=True, reason="the spherical grid's Sedov core loses the symmetry: chaotic FLIP noise "
+                   "there without the velocity smoothing, the noise switch's gain with it (measured |u_theta| / "
+                   "|u_r| 0.28 at step 2000); README.md")
 def test_sedov_on_the_spherical_grid_keeps_symmetry():
     run = runs.get("spherical_grid_sedov").check_ok()
     _, _, ur, ut = _polar(last_snapshot(run.out))

@@ -24,7 +24,7 @@ class ShockSmoothingProcess final : public Process {
       : wake_(sim.particles.add_process_field("shock_wake")),
         switch_{&sim.particles.energy_work, &wake_},
         velocity_(velocity_on(sim.scene())),
-        state_(state_on(sim.scene())) {}
+        state_(state_on(sim.scene()) && !sim.geometry.spherical()) {}
 
   bool can_pause() const override { return true; }  // smoothings after the transfer; no stage replaced
 
@@ -91,8 +91,9 @@ ProcessSpec shock_smoothing_process() {
           {},
           [](const scene::Scene& s) {
             // Only for a scene with a fluid the smoothings act on; a solid scene runs without the stages.
-            // A spherical grid runs without them too (their node smoothing is in rectangular terms).
-            return !s.geometry.spherical() && scene::has_fluid(s) && (velocity_on(s) || state_on(s)) &&
+            // A spherical grid runs the velocity smoothing (in the nodes' local components) but not
+            // the state smoothing (its domain reshape is in rectangular terms).
+            return scene::has_fluid(s) && (velocity_on(s) || (state_on(s) && !s.geometry.spherical())) &&
                    (s.viscosity.real("linear") > 0.0 || s.viscosity.real("quadratic") > 0.0);
           },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ShockSmoothingProcess>(sim); }};

@@ -31,6 +31,33 @@ namespace {
 /// node in and out of the range row by row and broke a 1D flow's symmetry (planar Noh:
 /// |v_y| 1.5e-4 by t = 0.6, against 1e-14 with the threshold).
 constexpr double kRangeWeight = 1e-3;
+
+/// Particle p's velocity in the components the node arrays hold: Cartesian on a rectangular
+/// grid, the local (u_r, u_theta) at its angle on a spherical one (M9, stages/spherical.cpp).
+/// The rotation keeps |v|, so the heat shares below hold in either.
+inline void grid_components(const Simulation& sim, bool spherical, std::size_t p, double& a, double& b) {
+  const auto& ps = sim.particles;
+  if (!spherical) {
+    a = ps.u[p], b = ps.w[p];
+    return;
+  }
+  const double c = sim.shape.cos_t[p], s = sim.shape.sin_t[p];
+  a = c * ps.u[p] + s * ps.w[p];
+  b = -s * ps.u[p] + c * ps.w[p];
+}
+
+/// Subtracts the change (da, db), in the nodes' components, from particle p's velocity.
+inline void subtract_change(Simulation& sim, bool spherical, std::size_t p, double da, double db) {
+  auto& ps = sim.particles;
+  if (!spherical) {
+    ps.u[p] -= da;
+    ps.w[p] -= db;
+    return;
+  }
+  const double c = sim.shape.cos_t[p], s = sim.shape.sin_t[p];
+  ps.u[p] -= c * da - s * db;
+  ps.w[p] -= s * da + c * db;
+}
 }  // namespace
 
 void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
@@ -48,13 +75,16 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   std::vector<double>& mvy = g.delta_y;
   std::vector<double>& mswitch = g.force_x;
   std::vector<double>& mfluid = g.force_y;
+  const bool spherical = sim.geometry.spherical();
   scatter_to_nodes<4>(ps.size(), g, {mvx.data(), mvy.data(), mswitch.data(), mfluid.data()}, sim.scatter_buffer,
                       [&](std::size_t p, std::array<double*, 4>& out) {
                         if (!sim.is_fluid(p)) return;
                         const double m = ps.mass[p];
+                        double va = 0, vb = 0;
+                        grid_components(sim, spherical, p, va, vb);
                         for_each_node<Walk::Padded>(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
-                          out[0][i] += s * m * ps.u[p];
-                          out[1][i] += s * m * ps.w[p];
+                          out[0][i] += s * m * va;
+                          out[1][i] += s * m * vb;
                           out[2][i] += s * m * wake[p];
                           out[3][i] += s * m;
                         });
@@ -93,8 +123,10 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
         low_x = std::min(low_x, mvx[i]), high_x = std::max(high_x, mvx[i]);
         low_y = std::min(low_y, mvy[i]), high_y = std::max(high_y, mvy[i]);
       });
-      const double out_x = std::max(0.0, std::max(low_x - ps.u[p], ps.u[p] - high_x));
-      const double out_y = std::max(0.0, std::max(low_y - ps.w[p], ps.w[p] - high_y));
+      double va = 0, vb = 0;
+      grid_components(sim, spherical, p, va, vb);
+      const double out_x = std::max(0.0, std::max(low_x - va, va - high_x));
+      const double out_y = std::max(0.0, std::max(low_y - vb, vb - high_y));
       const double speed = round_off_speed(ps.u[p], ps.w[p], ps.sound_speed[p], flow_speed);
       // Not in the front, which is the shock switch's: there particles overshoot their nodes by
       // the physics of the jump, and smoothing them grew a transverse mode out of round-off
@@ -120,18 +152,18 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
   const bool to_internal = sim.settings.smoothing_to_internal;
   const auto removed = parallel_sums<1>(ps.size(), [&](std::size_t p, std::array<double, 1>& acc) {
     if (!sim.is_fluid(p)) return;
-    double dx = 0, dy = 0, a = 0;
+    double dx = 0, dy = 0, a = 0, va = 0, vb = 0;
+    grid_components(sim, spherical, p, va, vb);
     for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
       const double b = s * mswitch[i];
-      const double ex = ps.u[p] - mvx[i], ey = ps.w[p] - mvy[i];
+      const double ex = va - mvx[i], ey = vb - mvy[i];
       dx += b * ex;
       dy += b * ey;
       a += b * (ex * ex + ey * ey);
     });
     const double heat = ps.mass[p] * (a - 0.5 * (dx * dx + dy * dy));
     acc[0] += heat;
-    ps.u[p] -= dx;
-    ps.w[p] -= dy;
+    subtract_change(sim, spherical, p, dx, dy);
     if (to_internal) ps.energy[p] += heat / ps.mass[p];
   })[0];
   sim.ledger["smoothing_dissipation"] += removed;
