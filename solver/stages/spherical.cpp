@@ -27,19 +27,36 @@ inline void for_each_node_spherical(const Grid& grid, const ShapeCache& sc, doub
   });
 }
 
-/// Whether particle p lies in the radial core r < R0 / 2, where the grid's angular spacing
-/// r dtheta is below half its radial one. Angular modes finer than the cells are not resolved
-/// there, and their coupling (~ 1 / (r dtheta)) would limit the step as r -> 0: measured on
-/// Noh's problem, a checkerboard in theta grew 7x a step at dt ~ h dtheta / c next to the
-/// centre, and the stable step, r dtheta / c at the innermost particle, fell to 1e-5 us as the
-/// flow converged. A core particle is taken as radial: its velocity gradient and its force use
-/// u_r alone (L_rr and the hoop rates L_tt = L_phiphi = sum h_r u_r), the same operator both
-/// ways, so the work identity holds and a spherically symmetric flow is unchanged; it still
-/// moves with the node velocity, u_theta included.
+/// The radial core r < R0 / 2, where the grid's angular spacing r dtheta is below half its
+/// radial one, and the ramp out to R0 (where r dtheta = dr) over which a particle's angular
+/// terms come in. Angular modes finer than the cells are not resolved next to the centre, and
+/// their coupling (~ 1 / (r dtheta)) would limit the step as r -> 0: measured on Noh's problem,
+/// a checkerboard in theta grew 7x a step at dt ~ h dtheta / c next to the centre, and the
+/// stable step, r dtheta / c at the innermost particle, fell to 1e-5 us as the flow converged.
+/// A core particle is taken as radial: its velocity gradient and its force use u_r alone (L_rr
+/// and the hoop rates L_tt = L_phiphi = sum h_r u_r); it still moves with the node velocity,
+/// u_theta included. Outside the core its angular terms (those with u_theta, and the angular
+/// derivatives of u_r) carry the share angular_share(), a smoothstep from 0 at R0 / 2 to 1 at
+/// R0, in the gradient and in the force alike: the same operator both ways, so the work
+/// identity holds, and a spherically symmetric flow is unchanged.
+///
+/// The core's sharp edge grew an angular mode in the ring just outside it, next to the axis:
+/// Sedov's |u_theta| / |u_r| 2.3e-8 at step 600, 0.28 at step 2000, and the near-empty core's
+/// step fell to 3e-6 us (71 000 steps to t = 0.5, its pressure drained by 99 %). Measured at
+/// step 4000 with ramps (linear; smoothstep) to R0: -; 3.0e-7, to 1.5 R0: 6.8e-6; 3.2e-10, to
+/// 2 R0: 4.2e-8; 5.5e-9. With the smoothsteps the run reaches t = 0.5 in 15 000 - 23 000 steps
+/// with the shock's angular spread at round-off. The ramp's cost: a particle inside R0 has its
+/// angular forces cut, and the axial momentum is kept less well (the Verney shell, which
+/// collapses from 1.05 R0 to 0.8 R0: 3.3e-4 of its scale against 4.7e-7 with the sharp edge;
+/// 4.6e-3 with the ramp to 1.5 R0). So the ramp ends at R0, the least of them.
 inline double core_radius(const Simulation& sim) { return 0.5 * sim.geometry.logical_radius(); }
-inline bool central(const Simulation& sim, std::size_t p) {
-  const double core = core_radius(sim);
-  return sim.particles.x[p] * sim.particles.x[p] + sim.particles.y[p] * sim.particles.y[p] < core * core;
+inline double angular_share(const Simulation& sim, std::size_t p) {
+  const double core = core_radius(sim), outer = sim.geometry.logical_radius();
+  const double r2 = sim.particles.x[p] * sim.particles.x[p] + sim.particles.y[p] * sim.particles.y[p];
+  if (r2 < core * core) return 0.0;
+  if (r2 >= outer * outer) return 1.0;
+  const double t = (std::sqrt(r2) - core) / (outer - core);
+  return t * t * (3.0 - 2.0 * t);
 }
 
 /// The gradient of the node field (vr, vt) at particle p in its local basis (r, theta, phi).
@@ -56,7 +73,8 @@ inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const 
                                     const std::vector<double>& vt, AtNode&& at_node) {
   LocalGradient l;
   double hr_ur = 0, hr_ut = 0;
-  if (central(sim, p)) {
+  const double phi = angular_share(sim, p);
+  if (phi == 0.0) {
     for_each_node_spherical(sim.grid, sim.shape, sim.geometry.logical_radius(), p,
                             [&](std::size_t i, double s, double gr, double, double hr, double) {
                               at_node(i, s);
@@ -77,7 +95,14 @@ inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const 
                             hr_ut += hr * vt[i];
                             l.pp += ht * vt[i];
                           });
-  l.rt -= hr_ut;
+  if (phi < 1.0) {
+    l.rt = phi * (l.rt - hr_ut);
+    l.tr *= phi;
+    l.eta_rate *= phi;
+    l.pp *= phi;
+  } else {
+    l.rt -= hr_ut;
+  }
   l.tt = l.eta_rate + hr_ur;
   l.pp += hr_ur;
   return l;
@@ -151,7 +176,7 @@ double cell_size(const Simulation& sim, std::size_t p) {
   const auto& ps = sim.particles;
   const double h = sim.grid.h();
   // The angular spacing r dtheta at the particle, but not below h / 2: the particles of the
-  // radial core see no angular gradients (central()).
+  // radial core see no angular gradients (angular_share()).
   const double r = std::max(std::hypot(ps.x[p], ps.y[p]), core_radius(sim));
   return std::min(h, r * h / sim.geometry.logical_radius());
 }
@@ -245,7 +270,8 @@ void node_forces(Simulation& sim, bool deviator) {
                         const double v = ps.volume[p], pressure = ps.stress_half[p];
                         // sigma = -(P + q) I + S in the particle's local basis
                         double srr = -pressure, stt = -pressure, srt = 0.0, spp = -pressure;
-                        const bool radial_only = central(sim, p);
+                        const double phi = angular_share(sim, p);
+                        const bool radial_only = phi == 0.0;
                         if (deviator) {
                           const double c = sc.cos_t[p], s = sc.sin_t[p];
                           const double xx = ps.dev_half_xx[p], yy = ps.dev_half_yy[p], xy = ps.dev_half_xy[p];
@@ -256,12 +282,12 @@ void node_forces(Simulation& sim, bool deviator) {
                         }
                         for_each_node_spherical<Walk::Padded>(
                             g, sc, r0, p, [&](std::size_t i, double, double gr, double gt, double hr, double ht) {
-                              if (radial_only) {  // the central cell: central()
+                              if (radial_only) {  // the radial core: angular_share()
                                 out[0][i] -= v * (srr * gr + (stt + spp) * hr);
                                 return;
                               }
-                              out[0][i] -= v * (srr * gr + srt * gt + (stt + spp) * hr);
-                              out[1][i] -= v * (srt * gr + stt * gt - srt * hr + spp * ht);
+                              out[0][i] -= v * (srr * gr + (phi * srt) * gt + (stt + spp) * hr);
+                              out[1][i] -= (v * phi) * (srt * gr + stt * gt - srt * hr + spp * ht);
                             });
                       });
 }

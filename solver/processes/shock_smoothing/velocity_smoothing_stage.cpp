@@ -118,11 +118,24 @@ void smooth_velocity_in_shocks(Simulation& sim, const ShockSwitch& sw) {
       noisy[p] = 0.0;
       if (!sim.is_fluid(p)) continue;
       double low_x = std::numeric_limits<double>::infinity(), high_x = -low_x, low_y = low_x, high_y = -low_x;
-      for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
-        if (!(s > kRangeWeight)) return;
+      const auto widen = [&](std::size_t i) {
         low_x = std::min(low_x, mvx[i]), high_x = std::max(high_x, mvx[i]);
         low_y = std::min(low_y, mvy[i]), high_y = std::max(high_y, mvy[i]);
-      });
+      };
+      if (spherical) {
+        // Each direction's weight on its own: the angular weights of a ring's particles differ
+        // (the one next to the axis has its stencil folded), and with the product's threshold
+        // they chose different radial nodes for the range of u_r. That broke Sedov's symmetry
+        // from 1.7e-13 to 4.8e-11 in one step, next to the axis.
+        const ShapeWeights c = weights_of(sim.shape, p);
+        detail::walk<Walk::Exact>(g, c, [&](std::size_t i, int a, int b) {
+          if (c.wx[a] > kRangeWeight && c.wy[b] > kRangeWeight) widen(i);
+        });
+      } else {
+        for_each_node(g, sim.shape, p, [&](std::size_t i, double s, double, double) {
+          if (s > kRangeWeight) widen(i);
+        });
+      }
       double va = 0, vb = 0;
       grid_components(sim, spherical, p, va, vb);
       const double out_x = std::max(0.0, std::max(low_x - va, va - high_x));
