@@ -76,6 +76,14 @@ class Geometry {
     return t1 > t0 ? 2.0 * std::sin(0.5 * (t0 + t1)) * std::sin(0.5 * (t1 - t0)) : 0.0;
   }
 
+  /// Spherical grid: the volume of revolution of a particle's logical domain as the particle
+  /// update sizes it (stages/spherical.cpp, radial_half_width inverts it for the radial
+  /// half-width): no clip at r = 0, and angular_measure's one factor sin(theta) for all the
+  /// domains of a ring, so that particle splitting finds a ring's particles alike.
+  double ring_volume(double xi, double eta, double a, double b) const {
+    return 2.0 * std::numbers::pi * (2.0 * a * xi * xi + 2.0 * a * a * a / 3.0) * angular_measure(eta, b);
+  }
+
   /// Spherical grid: the volume of revolution of the logical rectangle of centre (xi, eta) and
   /// half-widths (a, b), 2 pi int r^2 dr int sin(theta) dtheta, its parts below r = 0 and outside
   /// 0 <= theta <= pi left out [cm^3].

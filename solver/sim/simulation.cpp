@@ -65,14 +65,15 @@ Simulation::Simulation(const scene::Scene& scene, const ProcessRegistry& registr
     for (const auto& t : spec.ledger_terms) ledger.add(t);
     if (!spec.enabled(scene)) continue;
     // The spherical grid (M9) runs the core stages, the particle physics (strength, fracture,
-    // the stability audit) and the processes that know its logical coordinates (splitting, the
-    // volume audit); those that work on node fields or cell volumes in rectangular terms do not
-    // know its local components yet.
+    // the stability audit) and the processes that know its logical coordinates or its local
+    // components (splitting, the velocity smoothing, the volume audit); those that work on node
+    // fields or cell volumes in rectangular terms do not.
     if (geometry.spherical() && !runs_on_spherical_grid(spec.name))
-      throw InputError(SourceLocation{scene.file, 0, 0},
-                       "the scene switches on the process '" + spec.name +
-                           "', which a spherical grid (grid.geometry = \"spherical\") does not support; it runs "
-                           "strength, fracture, particle splitting and the stability and volume audits");
+      throw InputError(
+          SourceLocation{scene.file, 0, 0},
+          "the scene switches on the process '" + spec.name +
+              "', which a spherical grid (grid.geometry = \"spherical\") does not support; it runs "
+              "strength, fracture, particle splitting, the velocity smoothing and the stability and volume audits");
     processes.push_back(spec.make(*this));
     process_names.push_back(spec.name);
   }

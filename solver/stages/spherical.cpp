@@ -113,16 +113,6 @@ inline LocalGradient local_gradient(const Simulation& sim, std::size_t p, const 
   return local_gradient(sim, p, vr, vt, [](std::size_t, double) {});
 }
 
-/// Local components (r, theta) of the Cartesian vector (x, y) at direction (c, s), and back.
-inline void to_local(double c, double s, double x, double y, double& r, double& t) {
-  r = c * x + s * y;
-  t = -s * x + c * y;
-}
-inline void to_cartesian(double c, double s, double r, double t, double& x, double& y) {
-  x = c * r - s * t;
-  y = s * r + c * t;
-}
-
 /// Particle p's logical radial half-width for which its domain's volume of revolution is V,
 /// keeping the angular one: a radially symmetric flow keeps every angular width, so domains
 /// that tile a ring keep tiling it (the exact angular balance, shape/spherical_weights.hpp).

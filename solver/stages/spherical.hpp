@@ -46,5 +46,15 @@ double cell_size(const Simulation& sim, std::size_t p);
 /// Nodes: rotate the local components (jr, jt) at node index i to Cartesian (jx, jy).
 void to_cartesian_at_node(const Simulation& sim, std::size_t i, double jr, double jt, double& jx, double& jy);
 
+/// Local components (r, theta) of the Cartesian vector (x, y) at direction (c, s), and back.
+inline void to_local(double c, double s, double x, double y, double& r, double& t) {
+  r = c * x + s * y;
+  t = -s * x + c * y;
+}
+inline void to_cartesian(double c, double s, double r, double t, double& x, double& y) {
+  x = c * r - s * t;
+  y = s * r + c * t;
+}
+
 }  // namespace spherical
 }  // namespace inchm

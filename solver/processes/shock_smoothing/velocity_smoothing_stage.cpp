@@ -21,6 +21,7 @@
 #include "processes/shock_smoothing/shock_smoothing_process.hpp"
 #include "sim/simulation.hpp"
 #include "stages/parallel.hpp"
+#include "stages/spherical.hpp"
 #include "stages/stages.hpp"
 #include "stages/stencil.hpp"
 
@@ -41,9 +42,7 @@ inline void grid_components(const Simulation& sim, bool spherical, std::size_t p
     a = ps.u[p], b = ps.w[p];
     return;
   }
-  const double c = sim.shape.cos_t[p], s = sim.shape.sin_t[p];
-  a = c * ps.u[p] + s * ps.w[p];
-  b = -s * ps.u[p] + c * ps.w[p];
+  spherical::to_local(sim.shape.cos_t[p], sim.shape.sin_t[p], ps.u[p], ps.w[p], a, b);
 }
 
 /// Subtracts the change (da, db), in the nodes' components, from particle p's velocity.
@@ -54,9 +53,10 @@ inline void subtract_change(Simulation& sim, bool spherical, std::size_t p, doub
     ps.w[p] -= db;
     return;
   }
-  const double c = sim.shape.cos_t[p], s = sim.shape.sin_t[p];
-  ps.u[p] -= c * da - s * db;
-  ps.w[p] -= s * da + c * db;
+  double dx = 0, dy = 0;
+  spherical::to_cartesian(sim.shape.cos_t[p], sim.shape.sin_t[p], da, db, dx, dy);
+  ps.u[p] -= dx;
+  ps.w[p] -= dy;
 }
 }  // namespace
 

@@ -26,13 +26,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 #include <span>
 #include <string>
 
 #include "core/errors.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
+#include "stages/spherical.hpp"
 
 namespace inchm {
 namespace {
@@ -47,8 +47,8 @@ class ParticleSplittingProcess final : public Process {
 
   std::vector<PlacedStage> stages(const Simulation&) override {
     return {{{"split_particles",
-              "fluid particles of more than numerics.split_volume cells split into four (mass, momentum and energy "
-              "kept)",
+              "fluid particles of more than numerics.split_volume cells split into four (on a spherical grid in two "
+              "along each stretched direction; mass, momentum and energy kept)",
               [this](Simulation& s) { split(s); },
               {{"particles.position", "particles.velocity", "particles.volume", "particles.domain", "particles.mass"},
                {},
@@ -186,16 +186,9 @@ class ParticleSplittingProcess final : public Process {
     if (!(a > widest || b > widest)) return {};
     double xi = 0, eta = 0;
     geo.logical(ps.x[p], ps.y[p], xi, eta);
-    if (ring_volume(geo, xi, eta, a, b) < kConsistent * ps.volume[p]) return {};  // capped domain
+    if (geo.ring_volume(xi, eta, a, b) < kConsistent * ps.volume[p]) return {};  // capped domain
     return {a > widest && xi - 0.5 * a > g.x_min() && xi + 0.5 * a<g.x_max(), b> widest && eta - 0.5 * b > g.y_min() &&
             eta + 0.5 * b < g.y_max()};
-  }
-
-  /// The volume of revolution of a logical rectangle as stages/spherical.cpp sizes the domains:
-  /// no clip at r = 0, and the angular measure with one factor sin(theta) for all the domains
-  /// of a ring (Geometry::angular_measure), so they split together.
-  static double ring_volume(const Geometry& geo, double xi, double eta, double a, double b) {
-    return 2.0 * std::numbers::pi * (2.0 * a * xi * xi + 2.0 * a * a * a / 3.0) * geo.angular_measure(eta, b);
   }
 
   /// Children at the centres of the logical domain's halves (or quarters), each with the share
@@ -214,7 +207,8 @@ class ParticleSplittingProcess final : public Process {
     const double m = ps.mass[p], v = ps.volume[p];
     const double radius = std::hypot(ps.x[p], ps.y[p]);
     const double c0 = ps.x[p] / radius, s0 = ps.y[p] / radius;
-    const double ur = c0 * ps.u[p] + s0 * ps.w[p], ut = -s0 * ps.u[p] + c0 * ps.w[p];
+    double ur = 0, ut = 0;
+    spherical::to_local(c0, s0, ps.u[p], ps.w[p], ur, ut);
     const std::size_t count = ways.children();
     std::array<double, 4> dxi{}, deta{}, part{};
     for (std::size_t c = 0; c < count; ++c) {
@@ -223,15 +217,13 @@ class ParticleSplittingProcess final : public Process {
       deta[c] = ways.y ? (along_y ? b : -b) : 0.0;
     }
     double total = 0.0;
-    for (std::size_t c = 0; c < count; ++c) total += part[c] = ring_volume(geo, xi + dxi[c], eta + deta[c], a, b);
+    for (std::size_t c = 0; c < count; ++c) total += part[c] = geo.ring_volume(xi + dxi[c], eta + deta[c], a, b);
     for (std::size_t c = 0; c < count; ++c) {
       const std::size_t q = slots[c];
       const double share = part[c] / total;
       const double theta = (eta + deta[c]) / geo.logical_radius();
-      const double cs = std::cos(theta), sn = std::sin(theta);
       geo.physical(xi + dxi[c], eta + deta[c], ps.x[q], ps.y[q]);
-      ps.u[q] = cs * ur - sn * ut;
-      ps.w[q] = sn * ur + cs * ut;
+      spherical::to_cartesian(std::cos(theta), std::sin(theta), ur, ut, ps.u[q], ps.w[q]);
       ps.half_x[q] = a;
       ps.half_y[q] = b;
       ps.mass[q] = share * m;
@@ -252,9 +244,11 @@ class ParticleSplittingProcess final : public Process {
 
 ProcessSpec particle_splitting_process() {
   return {"particle_splitting",
-          "numerics.split_volume > 0: fluid particles grown past that many cells split into four",
-          {{"split_particles", "1", "particles split into four (near-vacuum continuity; each adds three)", Budget::None,
-            0, true, "particle_splitting"}},
+          "numerics.split_volume > 0: fluid particles grown past that many cells split into four (on a spherical grid "
+          "in two or four)",
+          {{"split_particles", "1",
+            "particles split (near-vacuum continuity; each adds three, or one on a spherical grid split along r)",
+            Budget::None, 0, true, "particle_splitting"}},
           [](const scene::Scene& s) { return s.numerics.real("split_volume") > 0.0 && scene::has_fluid(s); },
           [](Simulation& sim) -> std::unique_ptr<Process> { return std::make_unique<ParticleSplittingProcess>(sim); }};
 }
